@@ -1,0 +1,243 @@
+/* ----------------------------------------------------------------------
+   TLSPH plugin: fix tlsph/state
+   Owns every per-atom quantity of the TLSPH method that must survive a time step:
+   the reference configuration, the stress and plastic history, and the reference
+   partner lists with their constant (between resets) bond data in double precision.
+   All of it moves with its atom across MPI ranks and is stored in restart files.
+------------------------------------------------------------------------- */
+
+#include "fix_tlsph_state.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "memory.h"
+#include "modify.h"
+#include "utils.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+static constexpr int RESTART_VERSION = 1;    // layout of the per-atom restart record
+
+FixTLSPHState::FixTLSPHState(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), state(nullptr), npartner(nullptr), partner(nullptr), bond(nullptr),
+    jlocal(nullptr), maxpartner(1), built(0), volume_given(0.0), nmax(0)
+{
+  int iarg = 3;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "volume") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/state volume", error);
+      volume_given = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (volume_given <= 0.0)
+        error->all(FLERR, "Fix tlsph/state volume must be > 0, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else
+      error->all(FLERR, "Unknown fix tlsph/state keyword '{}'; expected: volume", arg[iarg]);
+  }
+
+  restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  peratom_flag = 1;
+  size_peratom_cols = NSTATE;
+  peratom_freq = 1;
+  comm_forward = 1;
+
+  FixTLSPHState::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+  update_maxexchange();
+}
+
+FixTLSPHState::~FixTLSPHState()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(state);
+  memory->destroy(npartner);
+  memory->destroy(partner);
+  memory->destroy(bond);
+  memory->destroy(jlocal);
+}
+
+int FixTLSPHState::setmask()
+{
+  return 0;
+}
+
+void FixTLSPHState::init()
+{
+  if (modify->get_fix_by_style("^tlsph/state$").size() > 1)
+    error->all(FLERR, "Only one fix tlsph/state may be defined");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixTLSPHState::grow_arrays(int nmax_new)
+{
+  nmax = nmax_new;
+  memory->grow(state, nmax, NSTATE, "tlsph/state:state");
+  memory->grow(npartner, nmax, "tlsph/state:npartner");
+  memory->grow(partner, nmax, maxpartner, "tlsph/state:partner");
+  memory->grow(bond, nmax, maxpartner * NBOND, "tlsph/state:bond");
+  memory->grow(jlocal, nmax, maxpartner, "tlsph/state:jlocal");
+  array_atom = state;
+}
+
+void FixTLSPHState::set_maxpartner(int maxp)
+{
+  if (maxp < 1) maxp = 1;
+  maxpartner = maxp;
+  memory->destroy(partner);
+  memory->destroy(bond);
+  memory->destroy(jlocal);
+  memory->create(partner, nmax, maxpartner, "tlsph/state:partner");
+  memory->create(bond, nmax, maxpartner * NBOND, "tlsph/state:bond");
+  memory->create(jlocal, nmax, maxpartner, "tlsph/state:jlocal");
+  update_maxexchange();
+}
+
+void FixTLSPHState::update_maxexchange()
+{
+  maxexchange = NSTATE + 1 + maxpartner * (1 + NBOND);
+  maxexchange_dynamic = 1;
+}
+
+// a new atom: its reference configuration is where it is now, with no history
+void FixTLSPHState::set_arrays(int i)
+{
+  double unwrap[3];
+  domain->unmap(atom->x[i], atom->image[i], unwrap);
+  for (int k = 0; k < NSTATE; k++) state[i][k] = 0.0;
+  for (int k = 0; k < 3; k++) state[i][X0 + k] = unwrap[k];
+  state[i][VOL0] = state[i][VOLINIT] = volume_given;
+  npartner[i] = 0;
+}
+
+void FixTLSPHState::copy_arrays(int i, int j, int /*delflag*/)
+{
+  memcpy(state[j], state[i], NSTATE * sizeof(double));
+  npartner[j] = npartner[i];
+  memcpy(partner[j], partner[i], npartner[i] * sizeof(tagint));
+  memcpy(bond[j], bond[i], npartner[i] * NBOND * sizeof(double));
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixTLSPHState::pack_atom(int i, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < NSTATE; k++) buf[m++] = state[i][k];
+  buf[m++] = npartner[i];
+  for (int p = 0; p < npartner[i]; p++) buf[m++] = ubuf(partner[i][p]).d;
+  for (int k = 0; k < npartner[i] * NBOND; k++) buf[m++] = bond[i][k];
+  return m;
+}
+
+int FixTLSPHState::unpack_atom(int i, const double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < NSTATE; k++) state[i][k] = buf[m++];
+  npartner[i] = static_cast<int>(buf[m++]);
+  if (npartner[i] > maxpartner)
+    error->one(FLERR, "Fix tlsph/state: atom with {} partners exceeds capacity {}", npartner[i],
+               maxpartner);
+  for (int p = 0; p < npartner[i]; p++) partner[i][p] = (tagint) ubuf(buf[m++]).i;
+  for (int k = 0; k < npartner[i] * NBOND; k++) bond[i][k] = buf[m++];
+  return m;
+}
+
+int FixTLSPHState::pack_exchange(int i, double *buf)
+{
+  return pack_atom(i, buf);
+}
+
+int FixTLSPHState::unpack_exchange(int nlocal, double *buf)
+{
+  return unpack_atom(nlocal, buf);
+}
+
+/* ----------------------------------------------------------------------
+   restart: global record = layout version, partner capacity, built flag;
+   per-atom record = length, then the same values as an exchange
+------------------------------------------------------------------------- */
+
+void FixTLSPHState::write_restart(FILE *fp)
+{
+  if (comm->me == 0) {
+    double list[4] = {3.0, (double) RESTART_VERSION, (double) maxpartner, (double) built};
+    int size = 4 * sizeof(double);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 4, fp);
+  }
+}
+
+void FixTLSPHState::restart(char *buf)
+{
+  auto *list = (double *) buf;
+  int version = static_cast<int>(list[1]);
+  if (static_cast<int>(list[0]) != 3 || version != RESTART_VERSION)
+    error->all(FLERR,
+               "Fix tlsph/state: restart file holds state layout version {}, this plugin "
+               "reads version {}; rerun from the input with this plugin version",
+               version, RESTART_VERSION);
+  set_maxpartner(static_cast<int>(list[2]));
+  built = static_cast<int>(list[3]);
+}
+
+int FixTLSPHState::pack_restart(int i, double *buf)
+{
+  int n = pack_atom(i, buf + 1);
+  buf[0] = n + 1;
+  return n + 1;
+}
+
+void FixTLSPHState::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  unpack_atom(nlocal, &extra[nlocal][m + 1]);
+}
+
+int FixTLSPHState::size_restart(int nlocal)
+{
+  return 2 + NSTATE + npartner[nlocal] * (1 + NBOND);
+}
+
+int FixTLSPHState::maxsize_restart()
+{
+  return 2 + NSTATE + maxpartner * (1 + NBOND);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixTLSPHState::forward_volume()
+{
+  comm->forward_comm(this);
+}
+
+int FixTLSPHState::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
+                                     int * /*pbc*/)
+{
+  for (int i = 0; i < n; i++) buf[i] = state[list[i]][VOL0];
+  return n;
+}
+
+void FixTLSPHState::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int i = 0; i < n; i++) state[first + i][VOL0] = buf[i];
+}
+
+double FixTLSPHState::memory_usage()
+{
+  double bytes = (double) nmax * NSTATE * sizeof(double);
+  bytes += (double) nmax * sizeof(int);
+  bytes += (double) nmax * maxpartner * (sizeof(tagint) + sizeof(int) + NBOND * sizeof(double));
+  return bytes;
+}

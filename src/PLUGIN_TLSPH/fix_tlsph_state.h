@@ -1,0 +1,75 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   TLSPH plugin: per-atom TLSPH state (reference configuration, stress history,
+   reference partners with their constant bond data). Migrates and restarts with atoms.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_TLSPH_STATE_H
+#define LMP_FIX_TLSPH_STATE_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixTLSPHState : public Fix {
+ public:
+  // columns of the per-atom state array (also the fix's per-atom output, 1-based in f_ID[N])
+  enum Column {
+    X0 = 0,           // reference position, unwrapped (3)
+    VOL0 = 3,         // reference volume
+    VOLINIT = 4,      // volume in the initial configuration (mass / rho0)
+    SDEV = 5,         // deviatoric Cauchy stress in the unrotated frame: xx yy zz xy xz yz (6)
+    EPSP = 11,        // equivalent plastic strain
+    EPSP_RATE = 12,   // equivalent plastic strain rate
+    NPARTNER = 13,    // number of reference partners (stored as double for output)
+    NSTATE = 14
+  };
+  // per-bond constant data, NBOND doubles per partner
+  enum BondColumn {
+    B_W = 0,     // kernel value W(|X_ij|)
+    B_G = 1,     // corrected gradient g_ij = V_j M_i^-T grad W(X_ij)  (3)
+    B_DX = 4,    // reference separation X_ij = X_j - X_i (3)
+    NBOND = 7
+  };
+
+  FixTLSPHState(class LAMMPS *, int, char **);
+  ~FixTLSPHState() override;
+  int setmask() override;
+  void init() override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  double memory_usage() override;
+
+  void set_maxpartner(int);    // global partner capacity; discards partner data
+  void forward_volume();       // ghost atoms get VOL0 (needed to build bond data)
+
+  double **state;      // nmax x NSTATE
+  int *npartner;       // number of partners of each owned atom
+  tagint **partner;    // nmax x maxpartner partner tags
+  double **bond;       // nmax x maxpartner*NBOND constant bond data
+  int **jlocal;        // nmax x maxpartner local index of each partner (rebuilt on reneighbor)
+  int maxpartner;
+  int built;           // 1 once partners and bond data are current (build or restart)
+  double volume_given; // reference volume from the volume keyword, 0 if from mass/rho0
+
+ private:
+  int nmax;
+  int pack_atom(int, double *);
+  int unpack_atom(int, const double *);
+  void update_maxexchange();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

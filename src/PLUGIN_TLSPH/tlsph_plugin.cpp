@@ -1,0 +1,72 @@
+/* ----------------------------------------------------------------------
+   TLSPH plugin: registers every style of the plugin, after checking that the
+   host LAMMPS is the one the plugin was compiled for (version and MPI library).
+------------------------------------------------------------------------- */
+
+#include "lammpsplugin.h"
+
+#include "library.h"
+#include "tlsph_compat.h"
+
+#include "fix_tlsph_state.h"
+
+#include <mpi.h>
+#include <string>
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+template <class T> void *create_fix(void *lmp, int argc, char **argv)
+{
+  return new T((LAMMPS *) lmp, argc, argv);
+}
+
+// the MPI library of the running process; a plugin linked to another MPI still resolves
+// MPI symbols to the host's first, since the host loaded its MPI before the plugin
+std::string host_mpi()
+{
+  char text[MPI_MAX_LIBRARY_VERSION_STRING];
+  int len = 0;
+  MPI_Get_library_version(text, &len);
+  std::string s(text, len);
+  if (s.find("Open MPI") != std::string::npos) return "Open MPI";
+  if (s.find("MPICH") != std::string::npos) return "MPICH";
+  return "unknown MPI";
+}
+
+void add(lammpsplugin_regfunc reg, void *lmp, void *handle, const char *style, const char *name,
+         const char *info, lammpsplugin_factory2 *creator)
+{
+  lammpsplugin_t plugin;
+  plugin.version = TLSPH_HOST_VERSION_STRING;
+  plugin.style = style;
+  plugin.name = name;
+  plugin.info = info;
+  plugin.author = "TLSPH plugin developers";
+  plugin.creator.v2 = creator;
+  plugin.handle = handle;
+  (*reg)(&plugin, lmp);
+}
+
+}    // namespace
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  const int host_version = lammps_version(lmp);
+  const std::string mpi = host_mpi();
+  if (host_version != TLSPH_HOST_VERSION_INT || mpi != TLSPH::BUILD_MPI) {
+    std::string msg = "tlsphplugin " TLSPH_PLUGIN_VERSION " was built for LAMMPS " +
+        std::to_string(TLSPH_HOST_VERSION_INT) + " (" TLSPH_HOST_VERSION_STRING ") with " +
+        TLSPH::BUILD_MPI + " (host '" TLSPH_HOST_NAME "') but was loaded into LAMMPS " +
+        std::to_string(host_version) + " with " + mpi +
+        "; rebuild the plugin against this LAMMPS (see README, -DLAMMPS_SOURCE_DIR)";
+    lammps_error(lmp, LMP_ERROR_ALL, msg.c_str());
+    return;
+  }
+
+  auto reg = (lammpsplugin_regfunc) regfunc;
+  add(reg, lmp, handle, "fix", "tlsph/state",
+      "TLSPH per-atom state: reference configuration, history, partners",
+      &create_fix<FixTLSPHState>);
+}
