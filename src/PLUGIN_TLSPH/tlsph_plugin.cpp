@@ -8,7 +8,9 @@
 #include "library.h"
 #include "tlsph_compat.h"
 
+#include "fix_tlsph_integrate.h"
 #include "fix_tlsph_state.h"
+#include "pair_tlsph.h"
 
 #include <mpi.h>
 #include <string>
@@ -16,6 +18,11 @@
 using namespace LAMMPS_NS;
 
 namespace {
+
+template <class T> void *create_pair(void *lmp)
+{
+  return new T((LAMMPS *) lmp);
+}
 
 template <class T> void *create_fix(void *lmp, int argc, char **argv)
 {
@@ -49,6 +56,20 @@ void add(lammpsplugin_regfunc reg, void *lmp, void *handle, const char *style, c
   (*reg)(&plugin, lmp);
 }
 
+void add_pair(lammpsplugin_regfunc reg, void *lmp, void *handle, const char *name,
+              const char *info, lammpsplugin_factory1 *creator)
+{
+  lammpsplugin_t plugin;
+  plugin.version = TLSPH_HOST_VERSION_STRING;
+  plugin.style = "pair";
+  plugin.name = name;
+  plugin.info = info;
+  plugin.author = "TLSPH plugin developers";
+  plugin.creator.v1 = creator;
+  plugin.handle = handle;
+  (*reg)(&plugin, lmp);
+}
+
 }    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -69,4 +90,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   add(reg, lmp, handle, "fix", "tlsph/state",
       "TLSPH per-atom state: reference configuration, history, partners",
       &create_fix<FixTLSPHState>);
+  add(reg, lmp, handle, "fix", "tlsph/integrate",
+      "TLSPH velocity Verlet with CFL-adaptive time step", &create_fix<FixTLSPHIntegrate>);
+  add_pair(reg, lmp, handle, "tlsph", "Total-Lagrangian SPH solid (Manson 2019)",
+           &create_pair<PairTLSPH>);
 }

@@ -1,0 +1,609 @@
+/* ----------------------------------------------------------------------
+   TLSPH plugin: pair_style tlsph
+   One step of the Total-Lagrangian SPH solid (Manson 2019, 2.1.1-2.1.4, Algorithm 1):
+   per particle the kernel-corrected F and F-dot over its reference partners, the polar
+   decomposition, the unrotated constitutive update and the PK1 stress; per bond the PK1
+   force and, where a scene asks for them, viscosity and hourglass control.
+   Every bond force is evaluated by the bond owner only and applied as +f/-f (newton on),
+   so no per-step ghost data beyond x and v is needed and momentum holds to round-off.
+------------------------------------------------------------------------- */
+
+#include "pair_tlsph.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_tlsph_state.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include "tlsph_effects.h"
+
+#include <cmath>
+#include <cstring>
+#include <mpi.h>
+
+using namespace LAMMPS_NS;
+using namespace TLSPH;
+using Col = FixTLSPHState::Column;
+using BCol = FixTLSPHState::BondColumn;
+
+static constexpr int NBOND = FixTLSPHState::NBOND;
+
+PairTLSPH::PairTLSPH(LAMMPS *lmp) :
+    Pair(lmp), defgrad(nullptr), cauchy(nullptr), hgerror(nullptr), work_plastic(0.0),
+    work_viscous(0.0), work_hourglass(0.0), state(nullptr), list_build(nullptr),
+    output_requested(0), nmax_out(0), dt_crit(0.0), nbad_all(0), maxwarn(10)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  manybody_flag = 1;
+  centroidstressflag = CENTROID_NOTAVAIL;
+  cut_factor = 1.5;
+}
+
+PairTLSPH::~PairTLSPH()
+{
+  memory->destroy(defgrad);
+  memory->destroy(cauchy);
+  memory->destroy(hgerror);
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_style tlsph [kernel wendland|cubic|spiky] [cut_factor f]
+------------------------------------------------------------------------- */
+
+void PairTLSPH::settings(int narg, char **arg)
+{
+  for (int iarg = 0; iarg < narg; iarg += 2) {
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style tlsph", error);
+    if (strcmp(arg[iarg], "kernel") == 0) {
+      if (!parse_kernel(arg[iarg + 1], kernel.kind))
+        error->all(FLERR, "Pair tlsph kernel '{}' unknown; expected wendland, cubic or spiky",
+                   arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "cut_factor") == 0) {
+      cut_factor = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (cut_factor < 1.0)
+        error->all(FLERR, "Pair tlsph cut_factor must be >= 1, got {}", arg[iarg + 1]);
+    } else
+      error->all(FLERR, "Unknown pair_style tlsph keyword '{}'; expected kernel or cut_factor",
+                 arg[iarg]);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I I rho0 R E E nu NU [skr S] [eos log|linear]
+              [strength elastic | j2 sigma_y H | johnson_cook A B n C epsdot0 T0 Tmelt m]
+              [viscosity q1 q2] [hourglass Hg]
+------------------------------------------------------------------------- */
+
+void PairTLSPH::coeff(int narg, char **arg)
+{
+  if (narg < 2) utils::missing_cmd_args(FLERR, "pair_coeff tlsph", error);
+  if (!allocated) {
+    allocated = 1;
+    const int n = atom->ntypes;
+    memory->create(setflag, n + 1, n + 1, "pair:setflag");
+    memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+    for (int i = 0; i <= n; i++)
+      for (int j = 0; j <= n; j++) setflag[i][j] = 0;
+    mat.assign(n + 1, Material());
+  }
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  if (ilo != jlo || ihi != jhi)
+    error->all(FLERR, "Pair tlsph coefficients are per type: use pair_coeff I I (got {} {})",
+               arg[0], arg[1]);
+
+  Material m;
+  auto num = [&](int k, const char *what) {
+    if (k >= narg) error->all(FLERR, "Pair tlsph: missing value for {}", what);
+    return utils::numeric(FLERR, arg[k], false, lmp);
+  };
+  bool have_rho = false, have_E = false, have_nu = false;
+  int k = 2;
+  while (k < narg) {
+    const std::string key = arg[k];
+    if (key == "rho0") {
+      m.rho0 = num(k + 1, "rho0"); have_rho = true; k += 2;
+    } else if (key == "E") {
+      m.E = num(k + 1, "E"); have_E = true; k += 2;
+    } else if (key == "nu") {
+      m.nu = num(k + 1, "nu"); have_nu = true; k += 2;
+    } else if (key == "skr") {
+      m.skr = num(k + 1, "skr"); k += 2;
+    } else if (key == "eos") {
+      if (k + 1 >= narg) error->all(FLERR, "Pair tlsph: missing value for eos");
+      const std::string e = arg[k + 1];
+      if (e == "log") m.eos = EOSKind::LOG;
+      else if (e == "linear") m.eos = EOSKind::LINEAR;
+      else error->all(FLERR, "Pair tlsph eos '{}' unknown; expected log or linear", e);
+      k += 2;
+    } else if (key == "strength") {
+      if (k + 1 >= narg) error->all(FLERR, "Pair tlsph: missing value for strength");
+      const std::string s = arg[k + 1];
+      if (s == "elastic") {
+        m.strength = StrengthKind::ELASTIC; k += 2;
+      } else if (s == "j2") {
+        m.strength = StrengthKind::J2;
+        m.sigma_y = num(k + 2, "strength j2 sigma_y");
+        m.H = num(k + 3, "strength j2 H");
+        if (m.sigma_y <= 0.0) error->all(FLERR, "Pair tlsph strength j2 sigma_y must be > 0");
+        if (m.H < 0.0) error->all(FLERR, "Pair tlsph strength j2 H must be >= 0");
+        k += 4;
+      } else if (s == "johnson_cook") {
+        m.strength = StrengthKind::JOHNSON_COOK;
+        m.jc_A = num(k + 2, "johnson_cook A");
+        m.jc_B = num(k + 3, "johnson_cook B");
+        m.jc_n = num(k + 4, "johnson_cook n");
+        m.jc_C = num(k + 5, "johnson_cook C");
+        m.jc_epsdot0 = num(k + 6, "johnson_cook epsdot0");
+        m.jc_T0 = num(k + 7, "johnson_cook T0");
+        m.jc_Tmelt = num(k + 8, "johnson_cook Tmelt");
+        m.jc_m = num(k + 9, "johnson_cook m");
+        if (m.jc_A <= 0.0) error->all(FLERR, "Pair tlsph johnson_cook A must be > 0");
+        if (m.jc_epsdot0 <= 0.0) error->all(FLERR, "Pair tlsph johnson_cook epsdot0 must be > 0");
+        if (m.jc_Tmelt <= m.jc_T0) error->all(FLERR, "Pair tlsph johnson_cook Tmelt must be > T0");
+        k += 10;
+      } else
+        error->all(FLERR, "Pair tlsph strength '{}' unknown; expected elastic, j2 or johnson_cook",
+                   s);
+    } else if (key == "viscosity") {
+      m.q1 = num(k + 1, "viscosity q1");
+      m.q2 = num(k + 2, "viscosity q2");
+      if (m.q1 < 0.0 || m.q2 < 0.0) error->all(FLERR, "Pair tlsph viscosity q1 and q2 must be >= 0");
+      k += 3;
+    } else if (key == "hourglass") {
+      m.Hg = num(k + 1, "hourglass Hg");
+      if (m.Hg < 0.0) error->all(FLERR, "Pair tlsph hourglass Hg must be >= 0, got {}", m.Hg);
+      k += 2;
+    } else
+      error->all(FLERR,
+                 "Unknown pair_coeff tlsph keyword '{}'; expected rho0, E, nu, skr, eos, "
+                 "strength, viscosity or hourglass",
+                 key);
+  }
+  if (!have_rho || !have_E || !have_nu)
+    error->all(FLERR, "Pair tlsph pair_coeff needs rho0, E and nu");
+  if (m.rho0 <= 0.0) error->all(FLERR, "Pair tlsph rho0 must be > 0, got {}", m.rho0);
+  if (m.E <= 0.0) error->all(FLERR, "Pair tlsph E must be > 0, got {}", m.E);
+  if (m.nu <= -1.0 || m.nu >= 0.5)
+    error->all(FLERR, "Pair tlsph nu must be in (-1, 0.5), got {}", m.nu);
+  if (m.skr <= 1.0) error->all(FLERR, "Pair tlsph skr must be > 1, got {}", m.skr);
+  m.derive();
+  m.set = true;
+  for (int i = ilo; i <= ihi; i++) {
+    mat[i] = m;
+    for (int j = 1; j <= atom->ntypes; j++) setflag[i][j] = setflag[j][i] = (mat[j].set ? 1 : 0);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairTLSPH::init_style()
+{
+  if (!atom->tag_enable) error->all(FLERR, "Pair tlsph requires atom IDs");
+  if (atom->map_style == Atom::MAP_NONE)
+    error->all(FLERR, "Pair tlsph requires an atom map: use 'atom_modify map array' before the box");
+  if (force->newton_pair == 0) error->all(FLERR, "Pair tlsph requires 'newton on'");
+  if (!comm->ghost_velocity) error->all(FLERR, "Pair tlsph requires 'comm_modify vel yes'");
+  auto fixes = modify->get_fix_by_style("^tlsph/state$");
+  if (fixes.size() != 1)
+    error->all(FLERR, "Pair tlsph requires one fix tlsph/state, e.g. 'fix state all tlsph/state'");
+  state = dynamic_cast<FixTLSPHState *>(fixes[0]);
+  if (!atom->rmass_flag)
+    for (int t = 1; t <= atom->ntypes; t++)
+      if (mat[t].set && !atom->mass_setflag[t])
+        error->all(FLERR, "Pair tlsph: type {} has no mass; set it with the mass command", t);
+  kernel.dim = domain->dimension;
+  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
+
+  // largest support radius per type, from the atoms present (volume given or mass/rho0)
+  const int nt = atom->ntypes;
+  std::vector<double> hloc(nt + 1, 0.0), hall(nt + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & state->groupbit) || !mat[atom->type[i]].set) continue;
+    hloc[atom->type[i]] = std::max(hloc[atom->type[i]], support_radius(i));
+  }
+  MPI_Allreduce(hloc.data(), hall.data(), nt + 1, MPI_DOUBLE, MPI_MAX, world);
+  hmax_type = hall;
+}
+
+void PairTLSPH::init_list(int /*id*/, NeighList *ptr)
+{
+  list_build = ptr;
+}
+
+double PairTLSPH::init_one(int i, int j)
+{
+  if (!mat[i].set || !mat[j].set)
+    error->all(FLERR, "Pair tlsph: no pair_coeff for type {}", mat[i].set ? j : i);
+  // ghosts must reach every partner while bonds stretch: cut_factor x support radius
+  double cut = cut_factor * std::max(hmax_type[i], hmax_type[j]);
+  if (cut <= 0.0) cut = 1.0e-6;
+  return cut;
+}
+
+// support radius of atom i: skr x particle spacing, spacing = volume^(1/dim)
+double PairTLSPH::support_radius(int i) const
+{
+  const int t = atom->type[i];
+  double vol = state->state[i][Col::VOL0];
+  if (vol <= 0.0) vol = (atom->rmass_flag ? atom->rmass[i] : atom->mass[t]) / mat[t].rho0;
+  const double l0 = (domain->dimension == 3) ? std::cbrt(vol) : std::sqrt(vol);
+  return mat[t].skr * l0;
+}
+
+/* ----------------------------------------------------------------------
+   reference partners and their constant bond data (Eq. 6-7), from the current
+   configuration, which becomes the reference one
+------------------------------------------------------------------------- */
+
+void PairTLSPH::build_partners()
+{
+  double **x = atom->x;
+  int *mask = atom->mask;
+  tagint *tag = atom->tag;
+  double **st = state->state;
+  const int nlocal = atom->nlocal;
+  const int gbit = state->groupbit;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & gbit)) continue;
+    if (st[i][Col::VOL0] <= 0.0) {
+      const int t = atom->type[i];
+      st[i][Col::VOL0] = (atom->rmass_flag ? atom->rmass[i] : atom->mass[t]) / mat[t].rho0;
+    }
+    if (st[i][Col::VOLINIT] <= 0.0) st[i][Col::VOLINIT] = st[i][Col::VOL0];
+  }
+  state->forward_volume();
+  neighbor->build_one(list_build);
+
+  const int inum = list_build->inum;
+  int *ilist = list_build->ilist, *numneigh = list_build->numneigh;
+  int **firstneigh = list_build->firstneigh;
+  auto is_partner = [&](int i, int j, double hi) {
+    if (!(mask[j] & gbit)) return false;
+    const double h = 0.5 * (hi + support_radius(j));
+    const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    return r2 > 0.0 && r2 < h * h;
+  };
+
+  int maxp = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (!(mask[i] & gbit)) continue;
+    const double hi = support_radius(i);
+    int n = 0;
+    for (int jj = 0; jj < numneigh[i]; jj++)
+      if (is_partner(i, firstneigh[i][jj] & NEIGHMASK, hi)) n++;
+    maxp = std::max(maxp, n);
+  }
+  int maxall;
+  MPI_Allreduce(&maxp, &maxall, 1, MPI_INT, MPI_MAX, world);
+  state->set_maxpartner(maxall);
+
+  std::vector<tagint> few;
+  const int dim = domain->dimension;
+  for (int i = 0; i < nlocal; i++) state->npartner[i] = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (!(mask[i] & gbit)) continue;
+    const double hi = support_radius(i);
+    int n = 0;
+    Mat3 M = Mat3::Zero();
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = firstneigh[i][jj] & NEIGHMASK;
+      if (!is_partner(i, j, hi)) continue;
+      const double h = 0.5 * (hi + support_radius(j));
+      const Vec3 dX(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+      const double r = dX.norm();
+      const double vj = st[j][Col::VOL0];
+      double *b = state->bond[i] + n * NBOND;
+      b[BCol::B_W] = vj * kernel.w(r, h);
+      b[BCol::B_DW] = kernel.dw(r, h);
+      const Vec3 gradW = (b[BCol::B_DW] / r) * dX;
+      for (int k = 0; k < 3; k++) {
+        b[BCol::B_DX + k] = dX[k];
+        b[BCol::B_G + k] = vj * gradW[k];    // uncorrected until M is known
+      }
+      M += vj * dX * gradW.transpose();    // Eq. 7 before correction
+      state->partner[i][n++] = tag[j];
+    }
+    state->npartner[i] = n;
+    st[i][Col::NPARTNER] = n;
+    if (dim == 2) M(2, 2) = 1.0;
+    // shape matrix correction g_ij = V_j M^-T grad W (Eq. 6-8): sum_j X_ij (x) g_ij = I
+    Mat3 MinvT;
+    const bool ok = n >= dim && std::fabs(M.determinant()) > 1.0e-12 * std::pow(M.norm(), 3);
+    if (ok)
+      MinvT = M.inverse().transpose();
+    else {
+      few.push_back(tag[i]);
+      MinvT = M.completeOrthogonalDecomposition().pseudoInverse().transpose();
+    }
+    for (int p = 0; p < n; p++) {
+      double *g = state->bond[i] + p * NBOND + BCol::B_G;
+      const Vec3 gc = MinvT * Vec3(g[0], g[1], g[2]);
+      for (int k = 0; k < 3; k++) g[k] = gc[k];
+    }
+    double unwrap[3];
+    domain->unmap(x[i], atom->image[i], unwrap);
+    for (int k = 0; k < 3; k++) st[i][Col::X0 + k] = unwrap[k];
+  }
+  report_bad(few, "too few partners for a kernel correction (pseudo-inverse used)");
+  state->built = 1;
+  resolve_partners();
+}
+
+// partner tags -> local indices of the closest image, once per reneighboring
+void PairTLSPH::resolve_partners()
+{
+  int *mask = atom->mask;
+  const int gbit = state->groupbit;
+  std::vector<tagint> lost;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & gbit)) continue;
+    for (int p = 0; p < state->npartner[i]; p++) {
+      int j = atom->map(state->partner[i][p]);
+      if (j < 0) {
+        lost.push_back(atom->tag[i]);
+        j = i;    // inert until the error below
+      } else
+        j = domain->closest_image(i, j);
+      state->jlocal[i][p] = j;
+    }
+  }
+  int nlost = lost.size(), nall;
+  MPI_Allreduce(&nlost, &nall, 1, MPI_INT, MPI_SUM, world);
+  if (nall) {
+    report_bad(lost, "a partner beyond the ghost cutoff");
+    error->all(FLERR,
+               "Pair tlsph: {} partners are beyond the ghost cutoff (bonds stretched past "
+               "cut_factor {} x support radius): raise pair_style tlsph cut_factor, the neighbor "
+               "skin or comm_modify cutoff, or reset the reference configuration",
+               nall, cut_factor);
+  }
+}
+
+// count bad particles on all ranks and log the first IDs, never stop silently
+void PairTLSPH::report_bad(const std::vector<tagint> &ids, const char *what)
+{
+  int n = ids.size(), nall;
+  MPI_Allreduce(&n, &nall, 1, MPI_INT, MPI_SUM, world);
+  if (nall == 0) return;
+  nbad_all += nall;
+  const int nsend = std::min(n, maxwarn);
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Gather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<tagint> all;
+  if (comm->me == 0) {
+    int tot = 0;
+    for (int p = 0; p < comm->nprocs; p++) displs[p] = (tot += counts[p]) - counts[p];
+    all.resize(tot);
+  }
+  MPI_Gatherv(ids.data(), nsend, MPI_LMP_TAGINT, all.data(), counts.data(), displs.data(),
+              MPI_LMP_TAGINT, 0, world);
+  if (comm->me == 0) {
+    std::string list;
+    for (size_t k = 0; k < all.size() && k < (size_t) maxwarn; k++)
+      list += " " + std::to_string(all[k]);
+    error->warning(FLERR, "Pair tlsph step {}: {} particles with {}; IDs:{}{}", update->ntimestep,
+                   nall, what, list, nall > maxwarn ? " ..." : "");
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairTLSPH::grow_output()
+{
+  if (atom->nmax <= nmax_out) return;
+  nmax_out = atom->nmax;
+  memory->grow(defgrad, nmax_out, 9, "tlsph:defgrad");
+  memory->grow(cauchy, nmax_out, 6, "tlsph:cauchy");
+  memory->grow(hgerror, nmax_out, "tlsph:hgerror");
+}
+
+void PairTLSPH::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (!state->built) build_partners();
+  else if (neighbor->ago == 0) resolve_partners();
+  if (output_requested) grow_output();
+
+  bool visc = false, hg = false;
+  for (int t = 1; t <= atom->ntypes; t++) {
+    visc = visc || mat[t].q1 > 0.0 || mat[t].q2 > 0.0;
+    hg = hg || mat[t].Hg > 0.0;
+  }
+  const int code = (visc ? 4 : 0) + (hg ? 2 : 0) + (output_requested ? 1 : 0);
+  switch (code) {
+    case 0: eval<0, 0, 0>(); break;
+    case 1: eval<0, 0, 1>(); break;
+    case 2: eval<0, 1, 0>(); break;
+    case 3: eval<0, 1, 1>(); break;
+    case 4: eval<1, 0, 0>(); break;
+    case 5: eval<1, 0, 1>(); break;
+    case 6: eval<1, 1, 0>(); break;
+    default: eval<1, 1, 1>(); break;
+  }
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+template <int VISC, int HG, int OUT> void PairTLSPH::eval()
+{
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  const int *type = atom->type, *mask = atom->mask;
+  const double *rmass = atom->rmass, *mass = atom->mass;
+  const int nlocal = atom->nlocal, gbit = state->groupbit, dim = domain->dimension;
+  const double dt = update->dt;
+  const bool advance = !update->setupflag;    // history moves only in real time steps
+  double **st = state->state;
+  double dtmin = 1.0e300;
+  std::vector<tagint> bad;
+
+  for (int i = 0; i < nlocal; i++) {
+    const int n = state->npartner[i];
+    if (!(mask[i] & gbit) || n == 0) continue;
+    const Material &m = mat[type[i]];
+    const int *jl = state->jlocal[i];
+    const double *bd = state->bond[i];
+    const Vec3 xi(x[i][0], x[i][1], x[i][2]), vi(v[i][0], v[i][1], v[i][2]);
+
+    // Eq. 8-9: F and F-dot from the corrected gradients
+    Mat3 F = Mat3::Zero(), Fd = Mat3::Zero();
+    for (int p = 0; p < n; p++) {
+      const int j = jl[p];
+      const double *b = bd + p * NBOND;
+      const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
+      F.noalias() += (Vec3(x[j][0], x[j][1], x[j][2]) - xi) * g.transpose();
+      Fd.noalias() += (Vec3(v[j][0], v[j][1], v[j][2]) - vi) * g.transpose();
+    }
+    if (dim == 2) F(2, 2) = 1.0;
+    const double J = F.determinant();
+    Mat3 R, U;
+    if (!(J > 0.0) || !polar_decomposition(F, R, U)) {
+      bad.push_back(atom->tag[i]);
+      continue;    // no stress force from an inverted particle; counted and reported
+    }
+    const Mat3 Finv = F.inverse();
+    const double vol0 = st[i][Col::VOL0];
+    const double Jtot = J * vol0 / st[i][Col::VOLINIT];
+    const double p_eos = eos_pressure(m, Jtot);
+
+    // Eq. 10-11 and 19-25: unrotated rate, deviatoric update, radial return
+    Mat3 s = sym_from6(&st[i][Col::SDEV]);
+    if (advance) {
+      const Mat3 L = Fd * Finv;
+      const Mat3 d = R.transpose() * (0.5 * (L + L.transpose())) * R;
+      const double deps =
+          update_deviator(m, d, dt, s, st[i][Col::EPSP], st[i][Col::EPSP_RATE], m.jc_T0);
+      sym_to6(s, &st[i][Col::SDEV]);
+      st[i][Col::EPSP] += deps;
+      st[i][Col::EPSP_RATE] = deps / dt;
+      if (OUT && deps > 0.0) work_plastic += std::sqrt(1.5 * s.squaredNorm()) * deps * J * vol0;
+    }
+    const Mat3 sigma = R * (s - p_eos * Mat3::Identity()) * R.transpose();    // Eq. 19
+    const Mat3 A = (vol0 * J) * sigma * Finv.transpose();                       // V_i P_i
+    if (eflag_either) {
+      const double e = st[i][Col::VOLINIT] * eos_energy(m, Jtot) +
+          J * vol0 * s.squaredNorm() / (4.0 * m.G);
+      if (eflag_global) eng_vdwl += e;
+      if (eflag_atom) eatom[i] += e;
+    }
+
+    // CFL limit of this particle: spacing / (dilatational speed + |v|)
+    const double l0 = (dim == 3) ? std::cbrt(vol0) : std::sqrt(vol0);
+    dtmin = std::min(dtmin, l0 / (m.c0 + vi.norm()));
+
+    const double mi = rmass ? rmass[i] : mass[type[i]];
+    const double rho_i = mi / (J * vol0);
+    const double h = m.skr * l0;
+    const double hgc = 0.25 * m.Hg * m.E * vol0;
+    double hg_num = 0.0, hg_den = 0.0;
+    Vec3 fi = Vec3::Zero();
+    for (int p = 0; p < n; p++) {
+      const int j = jl[p];
+      const double *b = bd + p * NBOND;
+      const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
+      Vec3 fij = A * g;    // Eq. 12, this side's term
+      if (VISC || HG || OUT) {
+        const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
+        const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
+        const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
+        const double r = dx.norm();
+        if (VISC) {
+          const double mj = rmass ? rmass[j] : mass[type[j]];
+          const Vec3 fv = viscosity_force(dx, dv, r, b[BCol::B_DW], h, mi, mj, rho_i, m.c0, m.q1, m.q2);
+          fij += fv;
+          if (OUT) work_viscous += dt * fv.dot(dv);
+        }
+        if (HG) {
+          const Vec3 fh = hourglass_force(F, dX, dx, r, hgc * b[BCol::B_W]);
+          fij += fh;
+          if (OUT) work_hourglass += dt * fh.dot(dv);
+        }
+        if (OUT) {
+          hg_num += b[BCol::B_W] * (F * dX - dx).norm() / dX.norm();
+          hg_den += b[BCol::B_W];
+        }
+      }
+      fi += fij;
+      f[j][0] -= fij[0];
+      f[j][1] -= fij[1];
+      f[j][2] -= fij[2];
+    }
+    f[i][0] += fi[0];
+    f[i][1] += fi[1];
+    f[i][2] += fi[2];
+
+    if (OUT) {
+      for (int a = 0; a < 3; a++)
+        for (int c = 0; c < 3; c++) defgrad[i][3 * a + c] = F(a, c);
+      sym_to6(sigma, cauchy[i]);
+      hgerror[i] = hg_den > 0.0 ? hg_num / hg_den : 0.0;
+    }
+  }
+  dt_crit = dtmin;
+  report_bad(bad, "det F <= 0 (no stress force applied)");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairTLSPH::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++) fwrite(&mat[i], sizeof(Material), 1, fp);
+}
+
+void PairTLSPH::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  mat.assign(n + 1, Material());
+  if (comm->me == 0)
+    for (int i = 1; i <= n; i++)
+      utils::sfread(FLERR, &mat[i], sizeof(Material), 1, fp, nullptr, error);
+  MPI_Bcast(&mat[1], n * sizeof(Material), MPI_CHAR, 0, world);
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) setflag[i][j] = (i > 0 && j > 0 && mat[i].set && mat[j].set);
+}
+
+void PairTLSPH::write_restart_settings(FILE *fp)
+{
+  int kind = static_cast<int>(kernel.kind);
+  fwrite(&kind, sizeof(int), 1, fp);
+  fwrite(&cut_factor, sizeof(double), 1, fp);
+}
+
+void PairTLSPH::read_restart_settings(FILE *fp)
+{
+  int kind = 0;
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &kind, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &cut_factor, sizeof(double), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&kind, 1, MPI_INT, 0, world);
+  MPI_Bcast(&cut_factor, 1, MPI_DOUBLE, 0, world);
+  kernel.kind = static_cast<KernelKind>(kind);
+}
+
+double PairTLSPH::memory_usage()
+{
+  return (double) nmax_out * (9 + 6 + 1) * sizeof(double);
+}

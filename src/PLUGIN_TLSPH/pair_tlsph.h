@@ -1,0 +1,72 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   TLSPH plugin: pair_style tlsph
+   Total-Lagrangian SPH solid: kernel-corrected deformation gradient, unrotated
+   constitutive update, PK1 forces over reference partners (Manson 2019, 2.1.1-2.1.4).
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+#else
+
+#ifndef LMP_PAIR_TLSPH_H
+#define LMP_PAIR_TLSPH_H
+
+#include "pair.h"
+#include "tlsph_kernel.h"
+#include "tlsph_material.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixTLSPHState;
+
+class PairTLSPH : public Pair {
+ public:
+  PairTLSPH(class LAMMPS *);
+  ~PairTLSPH() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  void init_list(int, class NeighList *) override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  double memory_usage() override;
+
+  // per-atom outputs, filled only while some compute asked for them (request_output)
+  void request_output() { output_requested = 1; }
+  double **defgrad;     // F since the last reference build, row-major (9)
+  double **cauchy;      // Cauchy stress xx yy zz xy xz yz (6)
+  double *hgerror;      // hourglass error: sum_j W |F_i X_ij - x_ij| / |X_ij| / sum_j W
+  // global energy tallies (kept while output is requested): plastic, viscous, hourglass work
+  double work_plastic, work_viscous, work_hourglass;
+  double stable_dt() const { return dt_crit; }    // this rank's CFL limit l0/(c + |v|)
+  bigint nbad_total() const { return nbad_all; }
+  FixTLSPHState *state;
+
+ protected:
+  TLSPH::Kernel kernel;
+  std::vector<TLSPH::Material> mat;    // per type, 1-based
+  class NeighList *list_build;         // occasional full list used to build partners
+  int output_requested, nmax_out;
+  double dt_crit;
+  bigint nbad_all;
+  int maxwarn;
+  double cut_factor;                  // ghost cutoff / support radius
+  std::vector<double> hmax_type;      // largest support radius per type
+
+  template <int VISC, int HG, int OUT> void eval();
+  void build_partners();
+  void resolve_partners();
+  void grow_output();
+  void report_bad(const std::vector<tagint> &, const char *);
+  double support_radius(int i) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,100 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   TLSPH plugin: material sub-models of pair tlsph, one small unit each.
+   EOS: pressure from the total volume ratio J (so volume never drifts during plastic flow).
+   Strength: deviatoric stress update in the unrotated frame with radial return.
+   Section and equation numbers refer to Manson (2019), "Modelling closed-die forging
+   operations using TLSPH".
+------------------------------------------------------------------------- */
+#ifndef TLSPH_MATERIAL_H
+#define TLSPH_MATERIAL_H
+
+#include "tlsph_tensor.h"
+
+#include <cmath>
+
+namespace TLSPH {
+
+enum class EOSKind { LOG, LINEAR };
+enum class StrengthKind { ELASTIC, J2, JOHNSON_COOK };
+
+struct Material {
+  // common (paper Table 1 names)
+  double rho0 = 0.0, E = 0.0, nu = 0.0, skr = 2.01;
+  EOSKind eos = EOSKind::LOG;
+  // strength: J2 with linear hardening (sigma_y, H) or Johnson-Cook
+  StrengthKind strength = StrengthKind::ELASTIC;
+  double sigma_y = 0.0, H = 0.0;
+  double jc_A = 0, jc_B = 0, jc_n = 1, jc_C = 0, jc_epsdot0 = 1, jc_T0 = 0, jc_Tmelt = 1, jc_m = 1;
+  // effects (Eq. 13-14 and 16-18)
+  double q1 = 0.0, q2 = 0.0, Hg = 0.0;
+  // derived
+  double G = 0.0, K = 0.0, c0 = 0.0;
+  bool set = false;
+
+  void derive()
+  {
+    G = E / (2.0 * (1.0 + nu));                        // Eq. 20
+    K = E / (3.0 * (1.0 - 2.0 * nu));
+    c0 = std::sqrt((K + 4.0 * G / 3.0) / rho0);        // dilatational wave speed
+  }
+};
+
+// pressure (compression positive) from the volume ratio to the initial configuration
+inline double eos_pressure(const Material &m, double J)
+{
+  if (m.eos == EOSKind::LOG) return -m.K * std::log(J);
+  return m.K * (1.0 - J);
+}
+
+// stored volumetric energy per initial volume, consistent with eos_pressure
+inline double eos_energy(const Material &m, double J)
+{
+  if (m.eos == EOSKind::LOG) {
+    const double lj = std::log(J);
+    return 0.5 * m.K * lj * lj;
+  }
+  return 0.5 * m.K * (1.0 - J) * (1.0 - J);
+}
+
+// current yield stress for plastic strain epsp and rate epsdot
+inline double yield_stress(const Material &m, double epsp, double epsdot, double T)
+{
+  if (m.strength == StrengthKind::J2) return m.sigma_y + m.H * epsp;    // Eq. 23 integrated
+  // Johnson-Cook: (A + B eps^n)(1 + C ln(epsdot/epsdot0))(1 - T*^m)
+  double y = m.jc_A + m.jc_B * std::pow(std::max(epsp, 0.0), m.jc_n);
+  if (m.jc_C != 0.0 && epsdot > m.jc_epsdot0) y *= 1.0 + m.jc_C * std::log(epsdot / m.jc_epsdot0);
+  if (T > m.jc_T0) {
+    const double Ts = std::min((T - m.jc_T0) / (m.jc_Tmelt - m.jc_T0), 1.0);
+    y *= 1.0 - std::pow(Ts, m.jc_m);
+  }
+  return y;
+}
+
+// hardening slope d sigma_y / d epsp used in the radial return denominator
+inline double hardening_slope(const Material &m, double epsp)
+{
+  if (m.strength == StrengthKind::J2) return m.H;
+  if (m.jc_B == 0.0) return 0.0;
+  const double e = std::max(epsp, 1.0e-8);
+  return m.jc_B * m.jc_n * std::pow(e, m.jc_n - 1.0);
+}
+
+// Elastic trial and radial return (Eq. 21-25) on the unrotated deviatoric stress s.
+// d is the unrotated rate of deformation (Eq. 11). Returns the plastic strain increment.
+// The consistent denominator 3G + H is used (the paper's Algorithm 2 drops H).
+inline double update_deviator(const Material &m, const Mat3 &d, double dt, Mat3 &s, double epsp,
+                              double epsdot_old, double T)
+{
+  s += (2.0 * m.G * dt) * deviator(d);    // hypoelastic trial, unrotated frame
+  if (m.strength == StrengthKind::ELASTIC) return 0.0;
+  const double svm = std::sqrt(1.5 * s.squaredNorm());
+  const double sy = yield_stress(m, epsp, epsdot_old, T);
+  if (svm <= sy) return 0.0;
+  const double deps = (svm - sy) / (3.0 * m.G + hardening_slope(m, epsp));    // Eq. 21
+  const double sy_new = yield_stress(m, epsp + deps, epsdot_old, T);           // Eq. 22-23
+  s *= sy_new / svm;                                                           // Eq. 24-25
+  return deps;
+}
+
+}    // namespace TLSPH
+#endif
