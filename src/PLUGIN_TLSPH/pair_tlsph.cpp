@@ -38,7 +38,7 @@ static constexpr int NBOND = FixTLSPHState::NBOND;
 
 PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     Pair(lmp), defgrad(nullptr), cauchy(nullptr), hgerror(nullptr), work_plastic(0.0),
-    work_viscous(0.0), work_hourglass(0.0), state(nullptr), list_build(nullptr),
+    work_viscous(0.0), work_hourglass(0.0), energy_elastic(0.0), state(nullptr), list_build(nullptr),
     output_requested(0), nmax_out(0), dt_crit(0.0), nbad_all(0), maxwarn(10)
 {
   single_enable = 0;
@@ -453,6 +453,7 @@ template <int VISC, int HG, int OUT> void PairTLSPH::eval()
   double **st = state->state;
   double dtmin = 1.0e300;
   std::vector<tagint> bad;
+  if (OUT) energy_elastic = 0.0;
 
   for (int i = 0; i < nlocal; i++) {
     const int n = state->npartner[i];
@@ -497,9 +498,10 @@ template <int VISC, int HG, int OUT> void PairTLSPH::eval()
     }
     const Mat3 sigma = R * (s - p_eos * Mat3::Identity()) * R.transpose();    // Eq. 19
     const Mat3 A = (vol0 * J) * sigma * Finv.transpose();                       // V_i P_i
-    if (eflag_either) {
+    if (OUT || eflag_either) {
       const double e = st[i][Col::VOLINIT] * eos_energy(m, Jtot) +
           J * vol0 * s.squaredNorm() / (4.0 * m.G);
+      if (OUT) energy_elastic += e;
       if (eflag_global) eng_vdwl += e;
       if (eflag_atom) eatom[i] += e;
     }

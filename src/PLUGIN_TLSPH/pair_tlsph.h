@@ -43,6 +43,7 @@ class PairTLSPH : public Pair {
   double *hgerror;      // hourglass error: sum_j W |F_i X_ij - x_ij| / |X_ij| / sum_j W
   // global energy tallies (kept while output is requested): plastic, viscous, hourglass work
   double work_plastic, work_viscous, work_hourglass;
+  double energy_elastic;    // stored elastic energy of this rank's particles, last step
   double stable_dt() const { return dt_crit; }    // this rank's CFL limit l0/(c + |v|)
   bigint nbad_total() const { return nbad_all; }
   FixTLSPHState *state;

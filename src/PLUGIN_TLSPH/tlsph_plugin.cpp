@@ -8,6 +8,12 @@
 #include "library.h"
 #include "tlsph_compat.h"
 
+#include "compute_tlsph_defgrad.h"
+#include "compute_tlsph_ellipsoid.h"
+#include "compute_tlsph_energy.h"
+#include "compute_tlsph_hgerror.h"
+#include "compute_tlsph_strain.h"
+#include "compute_tlsph_stress.h"
 #include "fix_tlsph_integrate.h"
 #include "fix_tlsph_state.h"
 #include "pair_tlsph.h"
@@ -22,6 +28,11 @@ namespace {
 template <class T> void *create_pair(void *lmp)
 {
   return new T((LAMMPS *) lmp);
+}
+
+template <class T> void *create_compute(void *lmp, int argc, char **argv)
+{
+  return new T((LAMMPS *) lmp, argc, argv);
 }
 
 template <class T> void *create_fix(void *lmp, int argc, char **argv)
@@ -92,6 +103,18 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       &create_fix<FixTLSPHState>);
   add(reg, lmp, handle, "fix", "tlsph/integrate",
       "TLSPH velocity Verlet with CFL-adaptive time step", &create_fix<FixTLSPHIntegrate>);
+  add(reg, lmp, handle, "compute", "tlsph/stress", "TLSPH Cauchy stress, von Mises, pressure",
+      &create_compute<ComputeTLSPHStress>);
+  add(reg, lmp, handle, "compute", "tlsph/strain", "TLSPH Green-Lagrange or Hencky strain",
+      &create_compute<ComputeTLSPHStrain>);
+  add(reg, lmp, handle, "compute", "tlsph/defgrad", "TLSPH deformation gradient and det F",
+      &create_compute<ComputeTLSPHDefgrad>);
+  add(reg, lmp, handle, "compute", "tlsph/ellipsoid", "TLSPH grain ellipsoid for OVITO",
+      &create_compute<ComputeTLSPHEllipsoid>);
+  add(reg, lmp, handle, "compute", "tlsph/hgerror", "TLSPH hourglass error",
+      &create_compute<ComputeTLSPHHgerror>);
+  add(reg, lmp, handle, "compute", "tlsph/energy", "TLSPH energy balance terms",
+      &create_compute<ComputeTLSPHEnergy>);
   add_pair(reg, lmp, handle, "tlsph", "Total-Lagrangian SPH solid (Manson 2019)",
            &create_pair<PairTLSPH>);
 }

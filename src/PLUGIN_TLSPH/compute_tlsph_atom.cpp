@@ -1,0 +1,68 @@
+/* ----------------------------------------------------------------------
+   TLSPH plugin: common base of the per-atom TLSPH computes
+------------------------------------------------------------------------- */
+
+#include "compute_tlsph_atom.h"
+
+#include "atom.h"
+#include "error.h"
+#include "fix_tlsph_state.h"
+#include "force.h"
+#include "memory.h"
+#include "pair_tlsph.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+
+ComputeTLSPHAtom::ComputeTLSPHAtom(LAMMPS *lmp, int narg, char **arg, int ncols, int nfixed) :
+    Compute(lmp, narg, arg), pair(nullptr), state(nullptr), nmax(0), out(nullptr),
+    outvec(nullptr)
+{
+  if (narg > nfixed)
+    error->all(FLERR, "Compute {} takes no argument '{}' here", style, arg[nfixed]);
+  peratom_flag = 1;
+  size_peratom_cols = ncols == 1 ? 0 : ncols;
+}
+
+ComputeTLSPHAtom::~ComputeTLSPHAtom()
+{
+  memory->destroy(out);
+  memory->destroy(outvec);
+}
+
+void ComputeTLSPHAtom::init()
+{
+  pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
+  if (!pair) error->all(FLERR, "Compute {} requires pair_style tlsph", style);
+  pair->request_output();
+}
+
+void ComputeTLSPHAtom::compute_peratom()
+{
+  invoked_peratom = update->ntimestep;
+  state = pair->state;
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    if (size_peratom_cols) {
+      memory->destroy(out);
+      memory->create(out, nmax, size_peratom_cols, "tlsph/atom:out");
+      array_atom = out;
+    } else {
+      memory->destroy(outvec);
+      memory->create(outvec, nmax, "tlsph/atom:out");
+      vector_atom = outvec;
+    }
+  }
+  const int ncols = size_peratom_cols ? size_peratom_cols : 1;
+  const bool have = pair->defgrad != nullptr;
+  for (int i = 0; i < atom->nlocal; i++) {
+    double *row = size_peratom_cols ? out[i] : &outvec[i];
+    for (int k = 0; k < ncols; k++) row[k] = 0.0;
+    if (have && (atom->mask[i] & groupbit) && state->npartner[i] > 0) fill(i, row);
+  }
+}
+
+double ComputeTLSPHAtom::memory_usage()
+{
+  return (double) nmax * (size_peratom_cols ? size_peratom_cols : 1) * sizeof(double);
+}

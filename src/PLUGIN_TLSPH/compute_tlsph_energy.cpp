@@ -1,0 +1,58 @@
+/* ----------------------------------------------------------------------
+   TLSPH plugin: compute tlsph/energy
+   Global vector: 1 kinetic energy of the group, 2 stored elastic energy, 3 plastic work,
+   4 viscous work, 5 hourglass work (3-5 accumulated since the pair was defined),
+   6 the sum 1-5, which an energy balance compares with the external work.
+------------------------------------------------------------------------- */
+
+#include "compute_tlsph_energy.h"
+
+#include "atom.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "pair_tlsph.h"
+#include "update.h"
+
+#include <mpi.h>
+
+using namespace LAMMPS_NS;
+
+ComputeTLSPHEnergy::ComputeTLSPHEnergy(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), pair(nullptr)
+{
+  if (narg != 3) error->all(FLERR, "Compute tlsph/energy takes no arguments");
+  vector_flag = 1;
+  size_vector = 6;
+  extvector = 1;
+  memory->create(vector, size_vector, "tlsph/energy:vector");
+}
+
+ComputeTLSPHEnergy::~ComputeTLSPHEnergy()
+{
+  memory->destroy(vector);
+}
+
+void ComputeTLSPHEnergy::init()
+{
+  pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
+  if (!pair) error->all(FLERR, "Compute tlsph/energy requires pair_style tlsph");
+  pair->request_output();
+}
+
+void ComputeTLSPHEnergy::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  double **v = atom->v;
+  const double *rmass = atom->rmass, *mass = atom->mass;
+  double loc[5] = {0.0, pair->energy_elastic, pair->work_plastic, pair->work_viscous,
+                   pair->work_hourglass};
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double m = rmass ? rmass[i] : mass[atom->type[i]];
+    loc[0] += 0.5 * m * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+  }
+  loc[0] *= force->mvv2e;
+  MPI_Allreduce(loc, vector, 5, MPI_DOUBLE, MPI_SUM, world);
+  vector[5] = vector[0] + vector[1] + vector[2] + vector[3] + vector[4];
+}
