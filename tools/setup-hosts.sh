@@ -18,7 +18,7 @@ DEB_VERSION=20250204+dfsg.1-2
 DEB_ORIG=lammps_20250204+dfsg.1.orig.tar.xz
 DEB_SHA256=3671165bd52fad36734e0a9136c5bc5ecb225e03988f8c89aa13366a8b53b1c7
 DEB_TREE=lammps-4Feb2025
-APT_PACKAGES="cmake ninja-build g++ make xz-utils python3-venv libopenmpi-dev openmpi-bin
+APT_PACKAGES="cmake ninja-build g++ make xz-utils dpkg-dev python3-venv libopenmpi-dev openmpi-bin
   libeigen3-dev libgtest-dev libvulkan1 mesa-vulkan-drivers"
 
 log() { echo "[setup-hosts] $*"; }

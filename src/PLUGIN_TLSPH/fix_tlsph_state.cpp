@@ -21,7 +21,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int RESTART_VERSION = 1;    // layout of the per-atom restart record
+static constexpr int RESTART_VERSION = 2;    // layout of the per-atom restart record
 
 FixTLSPHState::FixTLSPHState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), state(nullptr), npartner(nullptr), partner(nullptr), bond(nullptr),
@@ -102,6 +102,27 @@ void FixTLSPHState::set_maxpartner(int maxp)
   update_maxexchange();
 }
 
+void FixTLSPHState::grow_partners(int maxp)
+{
+  if (maxp <= maxpartner) return;
+  tagint **p_new;
+  double **b_new;
+  memory->create(p_new, nmax, maxp, "tlsph/state:partner");
+  memory->create(b_new, nmax, maxp * NBOND, "tlsph/state:bond");
+  for (int i = 0; i < atom->nlocal; i++) {
+    memcpy(p_new[i], partner[i], npartner[i] * sizeof(tagint));
+    memcpy(b_new[i], bond[i], npartner[i] * NBOND * sizeof(double));
+  }
+  memory->destroy(partner);
+  memory->destroy(bond);
+  memory->destroy(jlocal);
+  partner = p_new;
+  bond = b_new;
+  memory->create(jlocal, nmax, maxp, "tlsph/state:jlocal");
+  maxpartner = maxp;
+  update_maxexchange();
+}
+
 void FixTLSPHState::update_maxexchange()
 {
   maxexchange = NSTATE + 1 + maxpartner * (1 + NBOND);
@@ -116,6 +137,7 @@ void FixTLSPHState::set_arrays(int i)
   for (int k = 0; k < NSTATE; k++) state[i][k] = 0.0;
   for (int k = 0; k < 3; k++) state[i][X0 + k] = unwrap[k];
   state[i][VOL0] = state[i][VOLINIT] = volume_given;
+  state[i][FTOT] = state[i][FTOT + 4] = state[i][FTOT + 8] = 1.0;
   npartner[i] = 0;
 }
 

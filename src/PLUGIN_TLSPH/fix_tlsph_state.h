@@ -21,7 +21,9 @@ class FixTLSPHState : public Fix {
     EPSP = 11,        // equivalent plastic strain
     EPSP_RATE = 12,   // equivalent plastic strain rate
     NPARTNER = 13,    // number of reference partners (stored as double for output)
-    NSTATE = 14
+    FTOT = 14,        // deformation gradient at the last reference reset, row-major (9)
+    NRESET = 23,      // number of reference resets this particle took part in
+    NSTATE = 24
   };
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {
@@ -53,6 +55,7 @@ class FixTLSPHState : public Fix {
   double memory_usage() override;
 
   void set_maxpartner(int);    // global partner capacity; discards partner data
+  void grow_partners(int);     // raise the partner capacity, keeping partner data
   void forward_volume();       // ghost atoms get VOL0 (needed to build bond data)
 
   double **state;      // nmax x NSTATE

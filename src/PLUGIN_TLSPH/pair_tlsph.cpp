@@ -38,8 +38,10 @@ static constexpr int NBOND = FixTLSPHState::NBOND;
 
 PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     Pair(lmp), defgrad(nullptr), cauchy(nullptr), hgerror(nullptr), work_plastic(0.0),
-    work_viscous(0.0), work_hourglass(0.0), energy_elastic(0.0), state(nullptr), list_build(nullptr),
-    output_requested(0), nmax_out(0), dt_crit(0.0), nbad_all(0), maxwarn(10)
+    work_viscous(0.0), work_hourglass(0.0), energy_elastic(0.0), state(nullptr),
+    tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), output_requested(0),
+    nmax_out(0), dt_crit(0.0), nbad_all(0), maxwarn(10), reset_up(0.0), reset_length(0.0),
+    nmax_trip(0)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -53,6 +55,7 @@ PairTLSPH::~PairTLSPH()
   memory->destroy(defgrad);
   memory->destroy(cauchy);
   memory->destroy(hgerror);
+  memory->destroy(tripratio);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -207,6 +210,7 @@ void PairTLSPH::init_style()
       if (mat[t].set && !atom->mass_setflag[t])
         error->all(FLERR, "Pair tlsph: type {} has no mass; set it with the mass command", t);
   kernel.dim = domain->dimension;
+  bodies_by_molecule = atom->molecule_flag;    // separate molecules never become partners
   neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
 
   // largest support radius per type, from the atoms present (volume given or mass/rho0)
@@ -250,7 +254,7 @@ double PairTLSPH::support_radius(int i) const
    configuration, which becomes the reference one
 ------------------------------------------------------------------------- */
 
-void PairTLSPH::build_partners()
+void PairTLSPH::build_partners(const std::vector<char> *only)
 {
   double **x = atom->x;
   int *mask = atom->mask;
@@ -273,8 +277,9 @@ void PairTLSPH::build_partners()
   const int inum = list_build->inum;
   int *ilist = list_build->ilist, *numneigh = list_build->numneigh;
   int **firstneigh = list_build->firstneigh;
+  auto rebuild = [&](int i) { return (mask[i] & gbit) && (!only || (*only)[i]); };
   auto is_partner = [&](int i, int j, double hi) {
-    if (!(mask[j] & gbit)) return false;
+    if (!(mask[j] & gbit) || body_of(j) != body_of(i)) return false;
     const double h = 0.5 * (hi + support_radius(j));
     const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
     const double r2 = dx * dx + dy * dy + dz * dz;
@@ -284,7 +289,7 @@ void PairTLSPH::build_partners()
   int maxp = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    if (!(mask[i] & gbit)) continue;
+    if (!rebuild(i)) continue;
     const double hi = support_radius(i);
     int n = 0;
     for (int jj = 0; jj < numneigh[i]; jj++)
@@ -293,14 +298,18 @@ void PairTLSPH::build_partners()
   }
   int maxall;
   MPI_Allreduce(&maxp, &maxall, 1, MPI_INT, MPI_MAX, world);
-  state->set_maxpartner(maxall);
+  if (only)
+    state->grow_partners(maxall);
+  else {
+    state->set_maxpartner(maxall);
+    for (int i = 0; i < nlocal; i++) state->npartner[i] = 0;
+  }
 
   std::vector<tagint> few;
   const int dim = domain->dimension;
-  for (int i = 0; i < nlocal; i++) state->npartner[i] = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    if (!(mask[i] & gbit)) continue;
+    if (!rebuild(i)) continue;
     const double hi = support_radius(i);
     int n = 0;
     Mat3 M = Mat3::Zero();
@@ -423,26 +432,57 @@ void PairTLSPH::compute(int eflag, int vflag)
   else if (neighbor->ago == 0) resolve_partners();
   if (output_requested) grow_output();
 
-  bool visc = false, hg = false;
+  int fl = output_requested ? OUT : 0;
   for (int t = 1; t <= atom->ntypes; t++) {
-    visc = visc || mat[t].q1 > 0.0 || mat[t].q2 > 0.0;
-    hg = hg || mat[t].Hg > 0.0;
+    if (mat[t].q1 > 0.0 || mat[t].q2 > 0.0) fl |= VISC;
+    if (mat[t].Hg > 0.0) fl |= HG;
   }
-  const int code = (visc ? 4 : 0) + (hg ? 2 : 0) + (output_requested ? 1 : 0);
-  switch (code) {
-    case 0: eval<0, 0, 0>(); break;
-    case 1: eval<0, 0, 1>(); break;
-    case 2: eval<0, 1, 0>(); break;
-    case 3: eval<0, 1, 1>(); break;
-    case 4: eval<1, 0, 0>(); break;
-    case 5: eval<1, 0, 1>(); break;
-    case 6: eval<1, 1, 0>(); break;
-    default: eval<1, 1, 1>(); break;
+  if (reset_up > 0.0 || reset_length > 0.0) {
+    fl |= TRIP;
+    if (atom->nmax > nmax_trip) {
+      nmax_trip = atom->nmax;
+      memory->grow(tripratio, nmax_trip, "tlsph:tripratio");
+    }
+    for (int i = 0; i < atom->nlocal; i++) tripratio[i] = 0.0;
   }
+  // the step's loops are instantiated for exactly the effects the scene enables
+  using Eval = void (PairTLSPH::*)();
+  static constexpr Eval table[16] = {
+      &PairTLSPH::eval<0>,  &PairTLSPH::eval<1>,  &PairTLSPH::eval<2>,  &PairTLSPH::eval<3>,
+      &PairTLSPH::eval<4>,  &PairTLSPH::eval<5>,  &PairTLSPH::eval<6>,  &PairTLSPH::eval<7>,
+      &PairTLSPH::eval<8>,  &PairTLSPH::eval<9>,  &PairTLSPH::eval<10>, &PairTLSPH::eval<11>,
+      &PairTLSPH::eval<12>, &PairTLSPH::eval<13>, &PairTLSPH::eval<14>, &PairTLSPH::eval<15>};
+  (this->*table[fl])();
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-template <int VISC, int HG, int OUT> void PairTLSPH::eval()
+void PairTLSPH::set_reset_trigger(double up, double length)
+{
+  reset_up = up;
+  reset_length = length;
+}
+
+int PairTLSPH::body_of(int i) const
+{
+  return bodies_by_molecule ? static_cast<int>(atom->molecule[i]) : 0;
+}
+
+// F of particle i in the current configuration, Eq. 8
+bool PairTLSPH::deformation(int i, Mat3 &F) const
+{
+  double **x = atom->x;
+  const Vec3 xi(x[i][0], x[i][1], x[i][2]);
+  F.setZero();
+  for (int p = 0; p < state->npartner[i]; p++) {
+    const int j = state->jlocal[i][p];
+    const double *g = state->bond[i] + p * NBOND + BCol::B_G;
+    F.noalias() += (Vec3(x[j][0], x[j][1], x[j][2]) - xi) * Vec3(g[0], g[1], g[2]).transpose();
+  }
+  if (domain->dimension == 2) F(2, 2) = 1.0;
+  return F.determinant() > 0.0;
+}
+
+template <int FL> void PairTLSPH::eval()
 {
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const int *type = atom->type, *mask = atom->mask;
@@ -453,7 +493,7 @@ template <int VISC, int HG, int OUT> void PairTLSPH::eval()
   double **st = state->state;
   double dtmin = 1.0e300;
   std::vector<tagint> bad;
-  if (OUT) energy_elastic = 0.0;
+  if (FL & OUT) energy_elastic = 0.0;
 
   for (int i = 0; i < nlocal; i++) {
     const int n = state->npartner[i];
@@ -465,12 +505,22 @@ template <int VISC, int HG, int OUT> void PairTLSPH::eval()
 
     // Eq. 8-9: F and F-dot from the corrected gradients
     Mat3 F = Mat3::Zero(), Fd = Mat3::Zero();
+    double trip2 = 0.0;
     for (int p = 0; p < n; p++) {
       const int j = jl[p];
       const double *b = bd + p * NBOND;
       const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
-      F.noalias() += (Vec3(x[j][0], x[j][1], x[j][2]) - xi) * g.transpose();
+      const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
+      F.noalias() += dx * g.transpose();
       Fd.noalias() += (Vec3(v[j][0], v[j][1], v[j][2]) - vi) * g.transpose();
+      if (FL & TRIP)    // reset trigger: change of the pair separation
+        trip2 = std::max(trip2, (dx - Vec3(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]))
+                                    .squaredNorm());
+    }
+    if (FL & TRIP) {
+      const double vol = st[i][Col::VOL0];
+      const double hsup = m.skr * ((dim == 3) ? std::cbrt(vol) : std::sqrt(vol));
+      tripratio[i] = std::sqrt(trip2) / (reset_length > 0.0 ? reset_length : reset_up * hsup);
     }
     if (dim == 2) F(2, 2) = 1.0;
     const double J = F.determinant();
@@ -494,14 +544,14 @@ template <int VISC, int HG, int OUT> void PairTLSPH::eval()
       sym_to6(s, &st[i][Col::SDEV]);
       st[i][Col::EPSP] += deps;
       st[i][Col::EPSP_RATE] = deps / dt;
-      if (OUT && deps > 0.0) work_plastic += std::sqrt(1.5 * s.squaredNorm()) * deps * J * vol0;
+      if ((FL & OUT) && deps > 0.0) work_plastic += std::sqrt(1.5 * s.squaredNorm()) * deps * J * vol0;
     }
     const Mat3 sigma = R * (s - p_eos * Mat3::Identity()) * R.transpose();    // Eq. 19
     const Mat3 A = (vol0 * J) * sigma * Finv.transpose();                       // V_i P_i
-    if (OUT || eflag_either) {
+    if ((FL & OUT) || eflag_either) {
       const double e = st[i][Col::VOLINIT] * eos_energy(m, Jtot) +
           J * vol0 * s.squaredNorm() / (4.0 * m.G);
-      if (OUT) energy_elastic += e;
+      if (FL & OUT) energy_elastic += e;
       if (eflag_global) eng_vdwl += e;
       if (eflag_atom) eatom[i] += e;
     }
@@ -521,23 +571,23 @@ template <int VISC, int HG, int OUT> void PairTLSPH::eval()
       const double *b = bd + p * NBOND;
       const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
       Vec3 fij = A * g;    // Eq. 12, this side's term
-      if (VISC || HG || OUT) {
+      if (FL & (VISC | HG | OUT)) {
         const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
         const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
         const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
         const double r = dx.norm();
-        if (VISC) {
+        if (FL & VISC) {
           const double mj = rmass ? rmass[j] : mass[type[j]];
           const Vec3 fv = viscosity_force(dx, dv, r, b[BCol::B_DW], h, mi, mj, rho_i, m.c0, m.q1, m.q2);
           fij += fv;
-          if (OUT) work_viscous += dt * fv.dot(dv);
+          if (FL & OUT) work_viscous += dt * fv.dot(dv);
         }
-        if (HG) {
+        if (FL & HG) {
           const Vec3 fh = hourglass_force(F, dX, dx, r, hgc * b[BCol::B_W]);
           fij += fh;
-          if (OUT) work_hourglass += dt * fh.dot(dv);
+          if (FL & OUT) work_hourglass += dt * fh.dot(dv);
         }
-        if (OUT) {
+        if (FL & OUT) {
           hg_num += b[BCol::B_W] * (F * dX - dx).norm() / dX.norm();
           hg_den += b[BCol::B_W];
         }
@@ -551,7 +601,7 @@ template <int VISC, int HG, int OUT> void PairTLSPH::eval()
     f[i][1] += fi[1];
     f[i][2] += fi[2];
 
-    if (OUT) {
+    if (FL & OUT) {
       for (int a = 0; a < 3; a++)
         for (int c = 0; c < 3; c++) defgrad[i][3 * a + c] = F(a, c);
       sym_to6(sigma, cauchy[i]);

@@ -48,6 +48,14 @@ class PairTLSPH : public Pair {
   bigint nbad_total() const { return nbad_all; }
   FixTLSPHState *state;
 
+  // reference resets (driven by fix tlsph/reset)
+  void set_reset_trigger(double up, double length);    // 0 0: no trigger measurement
+  double *tripratio;    // per particle: max_j |x_ij - X_ij| / threshold, last step
+  int body_of(int i) const;    // molecule ID when bodies are molecules, else 0
+  bool bodies_by_molecule;
+  bool deformation(int i, TLSPH::Mat3 &F) const;    // F of particle i now (Eq. 8)
+  void build_partners(const std::vector<char> *only = nullptr);    // Eq. 6-7
+
  protected:
   TLSPH::Kernel kernel;
   std::vector<TLSPH::Material> mat;    // per type, 1-based
@@ -59,9 +67,11 @@ class PairTLSPH : public Pair {
   double cut_factor;                  // ghost cutoff / support radius
   std::vector<double> hmax_type;      // largest support radius per type
 
-  template <int VISC, int HG, int OUT> void eval();
-  void build_partners();
+  enum { VISC = 1, HG = 2, OUT = 4, TRIP = 8 };    // effects a step evaluates
+  template <int FL> void eval();
   void resolve_partners();
+  double reset_up, reset_length;
+  int nmax_trip;
   void grow_output();
   void report_bad(const std::vector<tagint> &, const char *);
   double support_radius(int i) const;

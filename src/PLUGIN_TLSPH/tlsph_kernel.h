@@ -1,0 +1,113 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   TLSPH plugin: SPH smoothing kernels (header-only, no LAMMPS dependency).
+
+   h is the SUPPORT radius: W(r) = 0 for r >= h.  q = r/h in [0,1), dim = 2 or 3.
+   Every kernel is normalised so that its integral over R^dim is 1.
+
+   wendland  (Wendland C2)
+     3D: W = 21/(2 pi h^3) (1-q)^4 (1+4q)      2D: W = 7/(pi h^2) (1-q)^4 (1+4q)
+     dW/dr = C/h^(dim+1) * (-20 q (1-q)^3)
+   cubic     (M4 cubic spline; the classic smoothing length is h/2), s = 2q
+     W = sigma/(h/2)^dim f(s),  sigma = 1/pi (3D), 10/(7 pi) (2D)
+     f(s) = 1 - 1.5 s^2 + 0.75 s^3  (s < 1),   0.25 (2-s)^3  (1 <= s < 2)
+     dW/dr = sigma/(h/2)^dim * (2/h) f'(s),  f'(s) = -3 s + 2.25 s^2  or  -0.75 (2-s)^2
+   spiky     (Desbrun & Gascuel / Mueller et al.)
+     3D: W = 15/(pi h^6) (h-r)^3,  dW/dr = -45/(pi h^6) (h-r)^2
+     2D: W = 10/(pi h^5) (h-r)^3,  dW/dr = -30/(pi h^5) (h-r)^2
+------------------------------------------------------------------------- */
+#ifndef TLSPH_KERNEL_H
+#define TLSPH_KERNEL_H
+
+#include <cstring>
+#include <initializer_list>
+
+namespace TLSPH {
+
+enum class KernelKind { WENDLAND_C2, CUBIC_SPLINE, SPIKY };
+
+namespace kernel_detail {
+constexpr double PI = 3.14159265358979323846;
+// normalisation C of W = C/h^dim g(q) for each kind, indexed [kind][dim==3]
+constexpr double NORM[3][2] = {
+    {7.0 / PI, 21.0 / (2.0 * PI)},               // wendland: g = (1-q)^4 (1+4q)
+    {40.0 / (7.0 * PI), 8.0 / PI},               // cubic: sigma 2^dim, g = f(2q)
+    {10.0 / PI, 15.0 / PI}};                     // spiky: g = (1-q)^3
+}    // namespace kernel_detail
+
+// h is the SUPPORT radius: W(r) = 0 for r >= h.  dim is 2 or 3.
+struct Kernel {
+  KernelKind kind = KernelKind::WENDLAND_C2;
+  int dim = 3;
+
+  // kernel value, normalised so that its integral over R^dim is 1
+  double w(double r, double h) const
+  {
+    const double q = r / h;
+    if (!(q < 1.0)) return 0.0;
+    const double ih = 1.0 / h;
+    const double c = kernel_detail::NORM[static_cast<int>(kind)][dim == 3] * (dim == 3 ? ih * ih * ih : ih * ih);
+    const double t = 1.0 - q;
+    switch (kind) {
+      case KernelKind::WENDLAND_C2:
+        return c * (t * t) * (t * t) * (1.0 + 4.0 * q);
+      case KernelKind::CUBIC_SPLINE: {
+        const double s = 2.0 * q;
+        if (s < 1.0) return c * (1.0 - s * s * (1.5 - 0.75 * s));
+        const double u = 2.0 - s;
+        return c * 0.25 * u * u * u;
+      }
+      case KernelKind::SPIKY:
+        return c * t * t * t;
+    }
+    return 0.0;
+  }
+
+  // dW/dr (<= 0 inside the support)
+  double dw(double r, double h) const
+  {
+    const double q = r / h;
+    if (!(q < 1.0)) return 0.0;
+    const double ih = 1.0 / h;
+    const double c = kernel_detail::NORM[static_cast<int>(kind)][dim == 3] * (dim == 3 ? ih * ih * ih * ih : ih * ih * ih);
+    const double t = 1.0 - q;
+    switch (kind) {
+      case KernelKind::WENDLAND_C2:
+        return -20.0 * c * q * t * t * t;
+      case KernelKind::CUBIC_SPLINE: {
+        const double s = 2.0 * q;
+        if (s < 1.0) return 2.0 * c * s * (2.25 * s - 3.0);
+        const double u = 2.0 - s;
+        return -1.5 * c * u * u;
+      }
+      case KernelKind::SPIKY:
+        return -3.0 * c * t * t;
+    }
+    return 0.0;
+  }
+};
+
+// "wendland", "cubic", "spiky"
+inline const char *kernel_name(KernelKind k)
+{
+  switch (k) {
+    case KernelKind::WENDLAND_C2: return "wendland";
+    case KernelKind::CUBIC_SPLINE: return "cubic";
+    case KernelKind::SPIKY: return "spiky";
+  }
+  return "unknown";
+}
+
+// inverse of kernel_name, false (out untouched) if unknown
+inline bool parse_kernel(const char *name, KernelKind &out)
+{
+  if (!name) return false;
+  for (KernelKind k : {KernelKind::WENDLAND_C2, KernelKind::CUBIC_SPLINE, KernelKind::SPIKY})
+    if (std::strcmp(name, kernel_name(k)) == 0) {
+      out = k;
+      return true;
+    }
+  return false;
+}
+
+}    // namespace TLSPH
+#endif
