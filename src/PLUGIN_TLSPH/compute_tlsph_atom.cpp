@@ -12,14 +12,28 @@
 #include "pair_tlsph.h"
 #include "update.h"
 
+#include <algorithm>
+#include <cstring>
+
 using namespace LAMMPS_NS;
 
-ComputeTLSPHAtom::ComputeTLSPHAtom(LAMMPS *lmp, int narg, char **arg, int ncols, int nfixed) :
+ComputeTLSPHAtom::ComputeTLSPHAtom(LAMMPS *lmp, int narg, char **arg, int ncols,
+                                   std::initializer_list<const char *> keywords) :
     Compute(lmp, narg, arg), pair(nullptr), state(nullptr), nmax(0), out(nullptr),
     outvec(nullptr)
 {
-  if (narg > nfixed)
-    error->all(FLERR, "Compute {} takes no argument '{}' here", style, arg[nfixed]);
+  for (int iarg = 3; iarg < narg; iarg++) {
+    bool ok = false;
+    std::string list;
+    for (const char *k : keywords) {
+      ok = ok || strcmp(arg[iarg], k) == 0;
+      list += std::string(list.empty() ? "" : ", ") + k;
+    }
+    if (!ok)
+      error->all(FLERR, "Compute {} keyword '{}' unknown; expected {}", style, arg[iarg],
+                 list.empty() ? "no keywords" : list);
+    given.emplace_back(arg[iarg]);
+  }
   peratom_flag = 1;
   size_peratom_cols = ncols == 1 ? 0 : ncols;
 }
@@ -60,6 +74,18 @@ void ComputeTLSPHAtom::compute_peratom()
     for (int k = 0; k < ncols; k++) row[k] = 0.0;
     if (have && (atom->mask[i] & groupbit) && state->npartner[i] > 0) fill(i, row);
   }
+}
+
+bool ComputeTLSPHAtom::has(const char *keyword) const
+{
+  return std::find(given.begin(), given.end(), keyword) != given.end();
+}
+
+TLSPH::Mat3 ComputeTLSPHAtom::defgrad(int i) const
+{
+  const TLSPH::Mat3 F = TLSPH::mat_from9(pair->defgrad[i]);
+  if (!has("total")) return F;
+  return F * TLSPH::mat_from9(&state->state[i][FixTLSPHState::FTOT]);
 }
 
 double ComputeTLSPHAtom::memory_usage()

@@ -8,12 +8,19 @@
 #define LMP_COMPUTE_TLSPH_ATOM_H
 
 #include "compute.h"
+#include "tlsph_tensor.h"
+
+#include <initializer_list>
+#include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
 class ComputeTLSPHAtom : public Compute {
  public:
-  ComputeTLSPHAtom(class LAMMPS *, int, char **, int ncols, int first_keyword_arg);
+  // keywords: the words this compute accepts after its style name (each may appear once)
+  ComputeTLSPHAtom(class LAMMPS *, int, char **, int ncols,
+                   std::initializer_list<const char *> keywords = {});
   ~ComputeTLSPHAtom() override;
   void init() override;
   void compute_peratom() override;
@@ -23,8 +30,12 @@ class ComputeTLSPHAtom : public Compute {
   class PairTLSPH *pair;
   class FixTLSPHState *state;
   virtual void fill(int i, double *row) = 0;
+  bool has(const char *keyword) const;    // was the keyword given
+  // deformation gradient of particle i: since the last reset, or with 'total' since the start
+  TLSPH::Mat3 defgrad(int i) const;
 
  private:
+  std::vector<std::string> given;
   int nmax;
   double **out;
   double *outvec;

@@ -1,6 +1,7 @@
 /* ----------------------------------------------------------------------
    TLSPH plugin: compute tlsph/defgrad
-   Columns: F xx xy xz yx yy yz zx zy zz (row-major, since the last reference build), det F.
+   Columns: F xx xy xz yx yy yz zx zy zz (row-major), det F; F since the last reference
+   reset, or with keyword 'total' the cumulative F_total = F F_at_last_reset.
 ------------------------------------------------------------------------- */
 
 #include "compute_tlsph_defgrad.h"
@@ -12,7 +13,7 @@ using namespace TLSPH;
 
 void ComputeTLSPHDefgrad::fill(int i, double *row)
 {
-  const double *F = pair->defgrad[i];
-  for (int k = 0; k < 9; k++) row[k] = F[k];
-  row[9] = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(F).determinant();
+  const Mat3 F = defgrad(i);
+  mat_to9(F, row);
+  row[9] = F.determinant();
 }

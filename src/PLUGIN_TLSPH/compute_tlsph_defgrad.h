@@ -12,7 +12,7 @@ namespace LAMMPS_NS {
 class ComputeTLSPHDefgrad : public ComputeTLSPHAtom {
  public:
   ComputeTLSPHDefgrad(class LAMMPS *lmp, int narg, char **arg) :
-      ComputeTLSPHAtom(lmp, narg, arg, 10, 3) {}
+      ComputeTLSPHAtom(lmp, narg, arg, 10, {"total"}) {}
 
  protected:
   void fill(int i, double *row) override;

@@ -3,7 +3,8 @@
    The sphere of diameter l0 (particle spacing) deformed by F: columns are the three
    diameters l0 x principal stretches of V = F R^T (OVITO "Aspherical Shape" with
    dump_modify colname shapex shapey shapez) and the orientation quaternion w i j k
-   (OVITO "Orientation" with colname quatw quati quatj quatk).
+   (OVITO "Orientation" with colname quatw quati quatj quatk). Keyword 'total': the
+   cumulative F over all resets, so the grain shows the whole flow.
 ------------------------------------------------------------------------- */
 
 #include "compute_tlsph_ellipsoid.h"
@@ -19,7 +20,7 @@ using namespace TLSPH;
 
 void ComputeTLSPHEllipsoid::fill(int i, double *row)
 {
-  const Mat3 F = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(pair->defgrad[i]);
+  const Mat3 F = defgrad(i);
   const double vol = state->state[i][FixTLSPHState::VOL0];
   const double l0 = domain->dimension == 3 ? std::cbrt(vol) : std::sqrt(vol);
   Vec3 stretch;

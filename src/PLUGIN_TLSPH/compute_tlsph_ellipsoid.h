@@ -12,7 +12,7 @@ namespace LAMMPS_NS {
 class ComputeTLSPHEllipsoid : public ComputeTLSPHAtom {
  public:
   ComputeTLSPHEllipsoid(class LAMMPS *lmp, int narg, char **arg) :
-      ComputeTLSPHAtom(lmp, narg, arg, 7, 3) {}
+      ComputeTLSPHAtom(lmp, narg, arg, 7, {"total"}) {}
 
  protected:
   void fill(int i, double *row) override;

@@ -12,7 +12,7 @@ namespace LAMMPS_NS {
 class ComputeTLSPHHgerror : public ComputeTLSPHAtom {
  public:
   ComputeTLSPHHgerror(class LAMMPS *lmp, int narg, char **arg) :
-      ComputeTLSPHAtom(lmp, narg, arg, 1, 3) {}
+      ComputeTLSPHAtom(lmp, narg, arg, 1) {}
 
  protected:
   void fill(int i, double *row) override;

@@ -1,7 +1,8 @@
 /* ----------------------------------------------------------------------
-   TLSPH plugin: compute tlsph/strain [green|log]
+   TLSPH plugin: compute tlsph/strain [green|log] [total]
    Columns: xx yy zz xy xz yz of the Green-Lagrange strain (F^T F - I)/2 (default) or of
-   the logarithmic (Hencky) strain ln(F^T F)/2, F since the last reference build.
+   the logarithmic (Hencky) strain ln(F^T F)/2, then the equivalent strain
+   sqrt(2/3 e':e'). F since the last reference reset, or with 'total' the cumulative one.
 ------------------------------------------------------------------------- */
 
 #include "compute_tlsph_strain.h"
@@ -9,24 +10,23 @@
 #include "error.h"
 #include "pair_tlsph.h"
 
-#include <cstring>
+#include <cmath>
 
 using namespace LAMMPS_NS;
 using namespace TLSPH;
 
-static int nfixed(int narg, char **arg)
-{
-  return (narg > 3 && (strcmp(arg[3], "green") == 0 || strcmp(arg[3], "log") == 0)) ? 4 : 3;
-}
-
 ComputeTLSPHStrain::ComputeTLSPHStrain(LAMMPS *lmp, int narg, char **arg) :
-    ComputeTLSPHAtom(lmp, narg, arg, 6, nfixed(narg, arg)),
-    logarithmic(narg > 3 && strcmp(arg[3], "log") == 0)
+    ComputeTLSPHAtom(lmp, narg, arg, 7, {"green", "log", "total"})
 {
+  if (has("green") && has("log"))
+    error->all(FLERR, "Compute tlsph/strain: choose green or log, not both");
 }
 
 void ComputeTLSPHStrain::fill(int i, double *row)
 {
-  const Mat3 F = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(pair->defgrad[i]);
-  sym_to6(logarithmic ? log_strain(F) : green_lagrange(F), row);
+  const Mat3 F = defgrad(i);
+  const Mat3 e = has("log") ? log_strain(F) : green_lagrange(F);
+  sym_to6(e, row);
+  const Mat3 d = deviator(e);
+  row[6] = std::sqrt(2.0 / 3.0 * d.squaredNorm());    // equivalent (von Mises) strain
 }

@@ -15,7 +15,6 @@ class ComputeTLSPHStrain : public ComputeTLSPHAtom {
 
  protected:
   void fill(int i, double *row) override;
-  bool logarithmic;
 };
 
 }    // namespace LAMMPS_NS

@@ -12,7 +12,7 @@ namespace LAMMPS_NS {
 class ComputeTLSPHStress : public ComputeTLSPHAtom {
  public:
   ComputeTLSPHStress(class LAMMPS *lmp, int narg, char **arg) :
-      ComputeTLSPHAtom(lmp, narg, arg, 8, 3) {}
+      ComputeTLSPHAtom(lmp, narg, arg, 8) {}
 
  protected:
   void fill(int i, double *row) override;

@@ -602,8 +602,7 @@ template <int FL> void PairTLSPH::eval()
     f[i][2] += fi[2];
 
     if (FL & OUT) {
-      for (int a = 0; a < 3; a++)
-        for (int c = 0; c < 3; c++) defgrad[i][3 * a + c] = F(a, c);
+      mat_to9(F, defgrad[i]);
       sym_to6(sigma, cauchy[i]);
       hgerror[i] = hg_den > 0.0 ? hg_num / hg_den : 0.0;
     }

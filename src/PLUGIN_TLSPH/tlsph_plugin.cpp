@@ -15,6 +15,7 @@
 #include "compute_tlsph_strain.h"
 #include "compute_tlsph_stress.h"
 #include "fix_tlsph_integrate.h"
+#include "fix_tlsph_reset.h"
 #include "fix_tlsph_state.h"
 #include "pair_tlsph.h"
 
@@ -101,6 +102,9 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   add(reg, lmp, handle, "fix", "tlsph/state",
       "TLSPH per-atom state: reference configuration, history, partners",
       &create_fix<FixTLSPHState>);
+  add(reg, lmp, handle, "fix", "tlsph/reset",
+      "TLSPH reference-configuration resets with cumulative deformation",
+      &create_fix<FixTLSPHReset>);
   add(reg, lmp, handle, "fix", "tlsph/integrate",
       "TLSPH velocity Verlet with CFL-adaptive time step", &create_fix<FixTLSPHIntegrate>);
   add(reg, lmp, handle, "compute", "tlsph/stress", "TLSPH Cauchy stress, von Mises, pressure",

@@ -29,6 +29,19 @@ inline void sym_to6(const Mat3 &m, double *v)
   v[3] = m(0, 1); v[4] = m(0, 2); v[5] = m(1, 2);
 }
 
+// a full 3x3 tensor <-> 9 doubles, row-major (xx xy xz yx yy yz zx zy zz)
+inline Mat3 mat_from9(const double *v)
+{
+  Mat3 m;
+  m << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+  return m;
+}
+inline void mat_to9(const Mat3 &m, double *v)
+{
+  for (int a = 0; a < 3; a++)
+    for (int c = 0; c < 3; c++) v[3 * a + c] = m(a, c);
+}
+
 // F = R U by Higham's scaled Newton iteration; false (R = I, U = F) if det F <= 0 or F not finite
 inline bool polar_decomposition(const Mat3 &F, Mat3 &R, Mat3 &U)
 {
