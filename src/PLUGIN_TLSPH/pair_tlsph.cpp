@@ -277,23 +277,55 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   const int inum = list_build->inum;
   int *ilist = list_build->ilist, *numneigh = list_build->numneigh;
   int **firstneigh = list_build->firstneigh;
+  const int dim = domain->dimension;
   auto rebuild = [&](int i) { return (mask[i] & gbit) && (!only || (*only)[i]); };
-  auto is_partner = [&](int i, int j, double hi) {
-    if (!(mask[j] & gbit) || body_of(j) != body_of(i)) return false;
-    const double h = 0.5 * (hi + support_radius(j));
-    const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    return r2 > 0.0 && r2 < h * h;
+
+  // visit the partners of i within scale x h_ij in the current (= new reference) positions
+  auto for_partners = [&](int i, double scale, auto &&visit) {
+    const double hi = support_radius(i);
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = firstneigh[i][jj] & NEIGHMASK;
+      if (!(mask[j] & gbit) || body_of(j) != body_of(i)) continue;
+      const double h = scale * 0.5 * (hi + support_radius(j));
+      const Vec3 dX(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+      const double r = dX.norm();
+      if (r > 0.0 && r < h) visit(j, dX, r, h);
+    }
+  };
+  // uncorrected shape matrix M = sum_j V_j X_ij (x) grad W (Eq. 7) and the partner count
+  auto shape = [&](int i, double scale, Mat3 &M) {
+    int n = 0;
+    M.setZero();
+    for_partners(i, scale, [&](int j, const Vec3 &dX, double r, double h) {
+      M += (st[j][Col::VOL0] * kernel.dw(r, h) / r) * dX * dX.transpose();
+      n++;
+    });
+    if (dim == 2) M(2, 2) = 1.0;
+    return n;
+  };
+  // the correction needs partners spread over all directions, not on a line or plane
+  auto well_shaped = [&](const Mat3 &M, int n) {
+    if (n < dim + 1) return false;
+    if (dim == 2) {
+      const Eigen::Vector2d sv = Eigen::JacobiSVD<Eigen::Matrix2d>(M.block<2, 2>(0, 0)).singularValues();
+      return sv[1] > 0.05 * sv[0];
+    }
+    const Vec3 sv = Eigen::JacobiSVD<Mat3>(M).singularValues();
+    return sv[2] > 0.05 * sv[0];
   };
 
+
+  // a particle whose neighbourhood degenerated (sharp sheared corners at a reset) widens
+  // its support in steps of 20 %, up to the ghost cutoff
+  std::vector<double> scale(nlocal, 1.0);
   int maxp = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (!rebuild(i)) continue;
-    const double hi = support_radius(i);
-    int n = 0;
-    for (int jj = 0; jj < numneigh[i]; jj++)
-      if (is_partner(i, firstneigh[i][jj] & NEIGHMASK, hi)) n++;
+    Mat3 M;
+    int n = shape(i, 1.0, M);
+    const double smax = cut_factor * hmax_type[atom->type[i]] / support_radius(i);
+    while (!well_shaped(M, n) && scale[i] * 1.2 <= smax) n = shape(i, scale[i] *= 1.2, M);
     maxp = std::max(maxp, n);
   }
   int maxall;
@@ -306,38 +338,27 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   }
 
   std::vector<tagint> few;
-  const int dim = domain->dimension;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (!rebuild(i)) continue;
-    const double hi = support_radius(i);
     int n = 0;
-    Mat3 M = Mat3::Zero();
-    for (int jj = 0; jj < numneigh[i]; jj++) {
-      const int j = firstneigh[i][jj] & NEIGHMASK;
-      if (!is_partner(i, j, hi)) continue;
-      const double h = 0.5 * (hi + support_radius(j));
-      const Vec3 dX(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
-      const double r = dX.norm();
-      const double vj = st[j][Col::VOL0];
+    for_partners(i, scale[i], [&](int j, const Vec3 &dX, double r, double h) {
       double *b = state->bond[i] + n * NBOND;
-      b[BCol::B_W] = vj * kernel.w(r, h);
+      b[BCol::B_W] = st[j][Col::VOL0] * kernel.w(r, h);
       b[BCol::B_DW] = kernel.dw(r, h);
-      const Vec3 gradW = (b[BCol::B_DW] / r) * dX;
       for (int k = 0; k < 3; k++) {
         b[BCol::B_DX + k] = dX[k];
-        b[BCol::B_G + k] = vj * gradW[k];    // uncorrected until M is known
+        b[BCol::B_G + k] = st[j][Col::VOL0] * b[BCol::B_DW] / r * dX[k];    // V_j grad W
       }
-      M += vj * dX * gradW.transpose();    // Eq. 7 before correction
       state->partner[i][n++] = tag[j];
-    }
+    });
     state->npartner[i] = n;
     st[i][Col::NPARTNER] = n;
-    if (dim == 2) M(2, 2) = 1.0;
+    Mat3 M;
+    shape(i, scale[i], M);
     // shape matrix correction g_ij = V_j M^-T grad W (Eq. 6-8): sum_j X_ij (x) g_ij = I
     Mat3 MinvT;
-    const bool ok = n >= dim && std::fabs(M.determinant()) > 1.0e-12 * std::pow(M.norm(), 3);
-    if (ok)
+    if (well_shaped(M, n))
       MinvT = M.inverse().transpose();
     else {
       few.push_back(tag[i]);

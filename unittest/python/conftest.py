@@ -73,6 +73,19 @@ def read_dump(path):
     return {c: data[:, k] for k, c in enumerate(cols)}
 
 
+def align(a, b, keys):
+    """b's rows reordered to match a's on the columns keys (e.g. initial positions):
+    create_atoms numbers atoms differently on different rank counts."""
+    def order(d):
+        return np.lexsort([np.round(d[k], 9) for k in keys[::-1]])
+    ia, ib = order(a), order(b)
+    out_a = {c: v[ia] for c, v in a.items()}
+    out_b = {c: v[ib] for c, v in b.items()}
+    for k in keys:
+        assert np.allclose(out_a[k], out_b[k]), "runs hold different particle sets"
+    return out_a, out_b
+
+
 def read_print(path):
     """Rows of numbers written by fix print / print (lines starting with # skipped)."""
     rows = [[float(v) for v in l.split()] for l in Path(path).read_text().splitlines()

@@ -2,7 +2,7 @@
 and restart equivalence (issue oracles 1, 2 and 6)."""
 import numpy as np
 
-from conftest import STEEL, header, lmp, read_dump
+from conftest import STEEL, align, header, lmp, read_dump
 
 FULL = STEEL + " skr 2.01 strength j2 0.5 0.002 viscosity 0.6 0.0 hourglass 10"
 A = np.array([[1.02, 0.01, -0.03], [-0.02, 0.99, 0.015], [0.01, 0.02, 1.01]])
@@ -154,11 +154,12 @@ timestep 2e-5
 def test_one_and_two_ranks_agree(tmp_path):
     script = MPI_SCRIPT + """
 run 200
-write_dump all custom final.dump id x y z vx vy vz modify format float %.17g
+write_dump all custom final.dump id x y z vx vy vz f_state[1] f_state[2] f_state[3] modify format float %.17g
 """
     lmp(script, tmp_path / "np1", np_ranks=1)
     lmp(script, tmp_path / "np2", np_ranks=2)
-    a, b = read_dump(tmp_path / "np1/final.dump"), read_dump(tmp_path / "np2/final.dump")
+    a, b = align(read_dump(tmp_path / "np1/final.dump"), read_dump(tmp_path / "np2/final.dump"),
+                 ["f_state[1]", "f_state[2]", "f_state[3]"])
     for c in "xyz":
         assert np.abs(a[c] - b[c]).max() < 1e-9 * 12.0
     # the run did something: the block was squeezed by 2 x 10 m/s x 4 us = 0.08 mm
