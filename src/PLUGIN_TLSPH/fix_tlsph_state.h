@@ -23,7 +23,8 @@ class FixTLSPHState : public Fix {
     NPARTNER = 13,    // number of reference partners (stored as double for output)
     FTOT = 14,        // deformation gradient at the last reference reset, row-major (9)
     NRESET = 23,      // number of reference resets this particle took part in
-    NSTATE = 24
+    TEMP = 24,        // temperature (Johnson-Cook softening, plastic heating)
+    NSTATE = 25
   };
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {

@@ -162,6 +162,17 @@ void PairTLSPH::coeff(int narg, char **arg)
       } else
         error->all(FLERR, "Pair tlsph strength '{}' unknown; expected elastic, j2 or johnson_cook",
                    s);
+    } else if (key == "temperature") {
+      m.T_init = num(k + 1, "temperature");
+      m.T_given = true;
+      k += 2;
+    } else if (key == "heating") {
+      m.heat_beta = num(k + 1, "heating beta");
+      m.heat_cp = num(k + 2, "heating cp");
+      if (m.heat_beta < 0.0 || m.heat_beta > 1.0)
+        error->all(FLERR, "Pair tlsph heating beta must be in [0, 1], got {}", m.heat_beta);
+      if (m.heat_cp <= 0.0) error->all(FLERR, "Pair tlsph heating cp must be > 0, got {}", m.heat_cp);
+      k += 3;
     } else if (key == "viscosity") {
       m.q1 = num(k + 1, "viscosity q1");
       m.q2 = num(k + 2, "viscosity q2");
@@ -174,7 +185,7 @@ void PairTLSPH::coeff(int narg, char **arg)
     } else
       error->all(FLERR,
                  "Unknown pair_coeff tlsph keyword '{}'; expected rho0, E, nu, skr, eos, "
-                 "strength, viscosity or hourglass",
+                 "strength, temperature, heating, viscosity or hourglass",
                  key);
   }
   if (!have_rho || !have_E || !have_nu)
@@ -184,6 +195,9 @@ void PairTLSPH::coeff(int narg, char **arg)
   if (m.nu <= -1.0 || m.nu >= 0.5)
     error->all(FLERR, "Pair tlsph nu must be in (-1, 0.5), got {}", m.nu);
   if (m.skr <= 1.0) error->all(FLERR, "Pair tlsph skr must be > 1, got {}", m.skr);
+  if (!m.T_given) m.T_init = (m.strength == StrengthKind::JOHNSON_COOK) ? m.jc_T0 : 0.0;
+  if (m.heat_beta > 0.0 && m.strength == StrengthKind::ELASTIC)
+    error->all(FLERR, "Pair tlsph heating needs a plastic strength model (j2 or johnson_cook)");
   m.derive();
   m.set = true;
   for (int i = ilo; i <= ihi; i++) {
@@ -269,7 +283,10 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
       const int t = atom->type[i];
       st[i][Col::VOL0] = (atom->rmass_flag ? atom->rmass[i] : atom->mass[t]) / mat[t].rho0;
     }
-    if (st[i][Col::VOLINIT] <= 0.0) st[i][Col::VOLINIT] = st[i][Col::VOL0];
+    if (st[i][Col::VOLINIT] <= 0.0) {
+      st[i][Col::VOLINIT] = st[i][Col::VOL0];
+      st[i][Col::TEMP] = mat[atom->type[i]].T_init;    // first build only
+    }
   }
   state->forward_volume();
   neighbor->build_one(list_build);
@@ -555,17 +572,23 @@ template <int FL> void PairTLSPH::eval()
     const double Jtot = J * vol0 / st[i][Col::VOLINIT];
     const double p_eos = eos_pressure(m, Jtot);
 
+    const double mi = rmass ? rmass[i] : mass[type[i]];
+
     // Eq. 10-11 and 19-25: unrotated rate, deviatoric update, radial return
     Mat3 s = sym_from6(&st[i][Col::SDEV]);
     if (advance) {
       const Mat3 L = Fd * Finv;
       const Mat3 d = R.transpose() * (0.5 * (L + L.transpose())) * R;
       const double deps =
-          update_deviator(m, d, dt, s, st[i][Col::EPSP], st[i][Col::EPSP_RATE], m.jc_T0);
+          update_deviator(m, d, dt, s, st[i][Col::EPSP], st[i][Col::EPSP_RATE], st[i][Col::TEMP]);
       sym_to6(s, &st[i][Col::SDEV]);
       st[i][Col::EPSP] += deps;
       st[i][Col::EPSP_RATE] = deps / dt;
-      if ((FL & OUT) && deps > 0.0) work_plastic += std::sqrt(1.5 * s.squaredNorm()) * deps * J * vol0;
+      if (deps > 0.0) {
+        const double wp = std::sqrt(1.5 * s.squaredNorm()) * deps;    // per current volume
+        if (m.heat_beta > 0.0) st[i][Col::TEMP] += m.heat_beta * wp * J * vol0 / (mi * m.heat_cp);
+        if (FL & OUT) work_plastic += wp * J * vol0;
+      }
     }
     const Mat3 sigma = R * (s - p_eos * Mat3::Identity()) * R.transpose();    // Eq. 19
     const Mat3 A = (vol0 * J) * sigma * Finv.transpose();                       // V_i P_i
@@ -581,7 +604,6 @@ template <int FL> void PairTLSPH::eval()
     const double l0 = (dim == 3) ? std::cbrt(vol0) : std::sqrt(vol0);
     dtmin = std::min(dtmin, l0 / (m.c0 + vi.norm()));
 
-    const double mi = rmass ? rmass[i] : mass[type[i]];
     const double rho_i = mi / (J * vol0);
     const double h = m.skr * l0;
     const double hgc = 0.25 * m.Hg * m.E * vol0;

@@ -25,6 +25,9 @@ struct Material {
   StrengthKind strength = StrengthKind::ELASTIC;
   double sigma_y = 0.0, H = 0.0;
   double jc_A = 0, jc_B = 0, jc_n = 1, jc_C = 0, jc_epsdot0 = 1, jc_T0 = 0, jc_Tmelt = 1, jc_m = 1;
+  // temperature: initial value, plastic heating dT = beta sigma_y d(eps_p) / (rho cp)
+  double T_init = 0.0, heat_beta = 0.0, heat_cp = 0.0;
+  bool T_given = false;
   // effects (Eq. 13-14 and 16-18)
   double q1 = 0.0, q2 = 0.0, Hg = 0.0;
   // derived
