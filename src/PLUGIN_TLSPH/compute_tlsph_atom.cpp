@@ -72,7 +72,7 @@ void ComputeTLSPHAtom::compute_peratom()
   for (int i = 0; i < atom->nlocal; i++) {
     double *row = size_peratom_cols ? out[i] : &outvec[i];
     for (int k = 0; k < ncols; k++) row[k] = 0.0;
-    if (have && (atom->mask[i] & groupbit) && state->npartner[i] > 0) fill(i, row);
+    if (have && (atom->mask[i] & groupbit) && state->ntags(i) > 0) fill(i, row);
   }
 }
 

@@ -21,7 +21,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int RESTART_VERSION = 2;    // layout of the per-atom restart record
+static constexpr int RESTART_VERSION = 4;    // layout of the per-atom restart record
 
 FixTLSPHState::FixTLSPHState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), state(nullptr), npartner(nullptr), partner(nullptr), bond(nullptr),
@@ -110,7 +110,7 @@ void FixTLSPHState::grow_partners(int maxp)
   memory->create(p_new, nmax, maxp, "tlsph/state:partner");
   memory->create(b_new, nmax, maxp * NBOND, "tlsph/state:bond");
   for (int i = 0; i < atom->nlocal; i++) {
-    memcpy(p_new[i], partner[i], npartner[i] * sizeof(tagint));
+    memcpy(p_new[i], partner[i], ntags(i) * sizeof(tagint));
     memcpy(b_new[i], bond[i], npartner[i] * NBOND * sizeof(double));
   }
   memory->destroy(partner);
@@ -145,7 +145,7 @@ void FixTLSPHState::copy_arrays(int i, int j, int /*delflag*/)
 {
   memcpy(state[j], state[i], NSTATE * sizeof(double));
   npartner[j] = npartner[i];
-  memcpy(partner[j], partner[i], npartner[i] * sizeof(tagint));
+  memcpy(partner[j], partner[i], ntags(i) * sizeof(tagint));
   memcpy(bond[j], bond[i], npartner[i] * NBOND * sizeof(double));
 }
 
@@ -156,7 +156,7 @@ int FixTLSPHState::pack_atom(int i, double *buf)
   int m = 0;
   for (int k = 0; k < NSTATE; k++) buf[m++] = state[i][k];
   buf[m++] = npartner[i];
-  for (int p = 0; p < npartner[i]; p++) buf[m++] = ubuf(partner[i][p]).d;
+  for (int p = 0; p < ntags(i); p++) buf[m++] = ubuf(partner[i][p]).d;
   for (int k = 0; k < npartner[i] * NBOND; k++) buf[m++] = bond[i][k];
   return m;
 }
@@ -166,10 +166,10 @@ int FixTLSPHState::unpack_atom(int i, const double *buf)
   int m = 0;
   for (int k = 0; k < NSTATE; k++) state[i][k] = buf[m++];
   npartner[i] = static_cast<int>(buf[m++]);
-  if (npartner[i] > maxpartner)
-    error->one(FLERR, "Fix tlsph/state: atom with {} partners exceeds capacity {}", npartner[i],
+  if (ntags(i) > maxpartner)
+    error->one(FLERR, "Fix tlsph/state: atom with {} partners exceeds capacity {}", ntags(i),
                maxpartner);
-  for (int p = 0; p < npartner[i]; p++) partner[i][p] = (tagint) ubuf(buf[m++]).i;
+  for (int p = 0; p < ntags(i); p++) partner[i][p] = (tagint) ubuf(buf[m++]).i;
   for (int k = 0; k < npartner[i] * NBOND; k++) bond[i][k] = buf[m++];
   return m;
 }
@@ -229,7 +229,7 @@ void FixTLSPHState::unpack_restart(int nlocal, int nth)
 
 int FixTLSPHState::size_restart(int nlocal)
 {
-  return 2 + NSTATE + npartner[nlocal] * (1 + NBOND);
+  return 2 + NSTATE + ntags(nlocal) + npartner[nlocal] * NBOND;
 }
 
 int FixTLSPHState::maxsize_restart()

@@ -24,7 +24,8 @@ class FixTLSPHState : public Fix {
     FTOT = 14,        // deformation gradient at the last reference reset, row-major (9)
     NRESET = 23,      // number of reference resets this particle took part in
     TEMP = 24,        // temperature (Johnson-Cook softening, plastic heating)
-    NSTATE = 25
+    NBROKEN = 25,     // number of broken bonds (their partner tags follow the active ones)
+    NSTATE = 26
   };
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {
@@ -32,7 +33,9 @@ class FixTLSPHState : public Fix {
     B_DW = 1,    // kernel slope W'(|X_ij|)
     B_G = 2,     // corrected gradient g_ij = V_j M_i^-T grad W(X_ij)  (3)
     B_DX = 5,    // reference separation X_ij = X_j - X_i (3)
-    NBOND = 8
+    B_V = 8,     // partner volume V_j
+    B_FH = 9,    // this side's hourglass bond force of the previous step (3), for its work
+    NBOND = 12
   };
 
   FixTLSPHState(class LAMMPS *, int, char **);
@@ -54,6 +57,7 @@ class FixTLSPHState : public Fix {
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
+  int ntags(int i) const { return npartner[i] + static_cast<int>(state[i][NBROKEN]); }
 
   void set_maxpartner(int);    // global partner capacity; discards partner data
   void grow_partners(int);     // raise the partner capacity, keeping partner data
@@ -61,7 +65,7 @@ class FixTLSPHState : public Fix {
 
   double **state;      // nmax x NSTATE
   int *npartner;       // number of partners of each owned atom
-  tagint **partner;    // nmax x maxpartner partner tags
+  tagint **partner;    // nmax x maxpartner: active partner tags, then broken-bond tags
   double **bond;       // nmax x maxpartner*NBOND constant bond data
   int **jlocal;        // nmax x maxpartner local index of each partner (rebuilt on reneighbor)
   int maxpartner;

@@ -25,6 +25,8 @@
 
 #include "tlsph_effects.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <mpi.h>
@@ -47,6 +49,7 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
   restartinfo = 1;
   manybody_flag = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
+  comm_forward = 1;    // plastic strain of ghosts, for the failure criterion
   cut_factor = 1.5;
 }
 
@@ -173,6 +176,17 @@ void PairTLSPH::coeff(int narg, char **arg)
         error->all(FLERR, "Pair tlsph heating beta must be in [0, 1], got {}", m.heat_beta);
       if (m.heat_cp <= 0.0) error->all(FLERR, "Pair tlsph heating cp must be > 0, got {}", m.heat_cp);
       k += 3;
+    } else if (key == "failure") {
+      if (k + 2 >= narg) error->all(FLERR, "Pair tlsph failure needs a kind and a value");
+      const std::string kind = arg[k + 1];
+      const double v = num(k + 2, "failure value");
+      if (v <= 0.0) error->all(FLERR, "Pair tlsph failure {} must be > 0, got {}", kind, v);
+      if (kind == "plastic_strain") m.fail_plastic = v;
+      else if (kind == "stretch") m.fail_stretch = v;
+      else
+        error->all(FLERR, "Pair tlsph failure kind '{}' unknown; expected plastic_strain or stretch",
+                   kind);
+      k += 3;
     } else if (key == "viscosity") {
       m.q1 = num(k + 1, "viscosity q1");
       m.q2 = num(k + 2, "viscosity q2");
@@ -185,7 +199,7 @@ void PairTLSPH::coeff(int narg, char **arg)
     } else
       error->all(FLERR,
                  "Unknown pair_coeff tlsph keyword '{}'; expected rho0, E, nu, skr, eos, "
-                 "strength, temperature, heating, viscosity or hourglass",
+                 "strength, temperature, heating, failure, viscosity or hourglass",
                  key);
   }
   if (!have_rho || !have_E || !have_nu)
@@ -297,12 +311,22 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   const int dim = domain->dimension;
   auto rebuild = [&](int i) { return (mask[i] & gbit) && (!only || (*only)[i]); };
 
+  // broken bonds never heal: their tags follow the active partners and are excluded
+  std::vector<std::vector<tagint>> broken(nlocal);
+  for (int i = 0; i < nlocal; i++)
+    if (rebuild(i) && state->ntags(i) > state->npartner[i])
+      broken[i].assign(state->partner[i] + state->npartner[i], state->partner[i] + state->ntags(i));
+  auto is_broken = [&](int i, tagint t) {
+    return std::find(broken[i].begin(), broken[i].end(), t) != broken[i].end();
+  };
+
   // visit the partners of i within scale x h_ij in the current (= new reference) positions
   auto for_partners = [&](int i, double scale, auto &&visit) {
     const double hi = support_radius(i);
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = firstneigh[i][jj] & NEIGHMASK;
       if (!(mask[j] & gbit) || body_of(j) != body_of(i)) continue;
+      if (!broken[i].empty() && is_broken(i, tag[j])) continue;
       const double h = scale * 0.5 * (hi + support_radius(j));
       const Vec3 dX(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
       const double r = dX.norm();
@@ -320,20 +344,11 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     if (dim == 2) M(2, 2) = 1.0;
     return n;
   };
-  // the correction needs partners spread over all directions, not on a line or plane
-  auto well_shaped = [&](const Mat3 &M, int n) {
-    if (n < dim + 1) return false;
-    if (dim == 2) {
-      const Eigen::Vector2d sv = Eigen::JacobiSVD<Eigen::Matrix2d>(M.block<2, 2>(0, 0)).singularValues();
-      return sv[1] > 0.05 * sv[0];
-    }
-    const Vec3 sv = Eigen::JacobiSVD<Mat3>(M).singularValues();
-    return sv[2] > 0.05 * sv[0];
-  };
+
 
 
   // a particle whose neighbourhood degenerated (sharp sheared corners at a reset) widens
-  // its support in steps of 20 %, up to the ghost cutoff
+  // its support in steps of 20 %
   std::vector<double> scale(nlocal, 1.0);
   int maxp = 0;
   for (int ii = 0; ii < inum; ii++) {
@@ -341,9 +356,10 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     if (!rebuild(i)) continue;
     Mat3 M;
     int n = shape(i, 1.0, M);
-    const double smax = cut_factor * hmax_type[atom->type[i]] / support_radius(i);
-    while (!well_shaped(M, n) && scale[i] * 1.2 <= smax) n = shape(i, scale[i] *= 1.2, M);
-    maxp = std::max(maxp, n);
+    // widened bonds keep 20 % of stretch room below the ghost cutoff
+    const double smax = 0.8 * cut_factor * hmax_type[atom->type[i]] / support_radius(i);
+    while (!well_shaped(M, n, dim) && scale[i] * 1.2 <= smax) n = shape(i, scale[i] *= 1.2, M);
+    maxp = std::max(maxp, n + (int) broken[i].size());
   }
   int maxall;
   MPI_Allreduce(&maxp, &maxall, 1, MPI_INT, MPI_MAX, world);
@@ -361,31 +377,26 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     int n = 0;
     for_partners(i, scale[i], [&](int j, const Vec3 &dX, double r, double h) {
       double *b = state->bond[i] + n * NBOND;
+      b[BCol::B_V] = st[j][Col::VOL0];
       b[BCol::B_W] = st[j][Col::VOL0] * kernel.w(r, h);
       b[BCol::B_DW] = kernel.dw(r, h);
       for (int k = 0; k < 3; k++) {
         b[BCol::B_DX + k] = dX[k];
-        b[BCol::B_G + k] = st[j][Col::VOL0] * b[BCol::B_DW] / r * dX[k];    // V_j grad W
+        b[BCol::B_FH + k] = 0.0;
       }
       state->partner[i][n++] = tag[j];
     });
     state->npartner[i] = n;
     st[i][Col::NPARTNER] = n;
-    Mat3 M;
-    shape(i, scale[i], M);
-    // shape matrix correction g_ij = V_j M^-T grad W (Eq. 6-8): sum_j X_ij (x) g_ij = I
-    Mat3 MinvT;
-    if (well_shaped(M, n))
-      MinvT = M.inverse().transpose();
-    else {
-      few.push_back(tag[i]);
-      MinvT = M.completeOrthogonalDecomposition().pseudoInverse().transpose();
-    }
-    for (int p = 0; p < n; p++) {
-      double *g = state->bond[i] + p * NBOND + BCol::B_G;
-      const Vec3 gc = MinvT * Vec3(g[0], g[1], g[2]);
-      for (int k = 0; k < 3; k++) g[k] = gc[k];
-    }
+    std::vector<tagint> t(state->partner[i], state->partner[i] + n);
+    std::sort(t.begin(), t.end());
+    if (std::adjacent_find(t.begin(), t.end()) != t.end())
+      error->one(FLERR,
+                 "Pair tlsph: atom {} has a partner and its periodic image inside its support: "
+                 "periodic box lengths must exceed twice the support radius",
+                 tag[i]);
+    std::copy(broken[i].begin(), broken[i].end(), state->partner[i] + n);
+    if (!correct_gradients(i)) few.push_back(tag[i]);
     double unwrap[3];
     domain->unmap(x[i], atom->image[i], unwrap);
     for (int k = 0; k < 3; k++) st[i][Col::X0 + k] = unwrap[k];
@@ -395,21 +406,64 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   resolve_partners();
 }
 
+// shape matrix correction over i's active bonds (Eq. 6-8): M = sum_j V_j X_ij (x) grad W,
+// g_ij = V_j M^-T grad W, so that sum_j X_ij (x) g_ij = I; false if M had to be
+// pseudo-inverted (partners on a line or plane)
+bool PairTLSPH::correct_gradients(int i)
+{
+  const int n = state->npartner[i], dim = domain->dimension;
+  double *bd = state->bond[i];
+  Mat3 M = Mat3::Zero();
+  for (int p = 0; p < n; p++) {
+    const double *b = bd + p * NBOND;
+    const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
+    M += (b[BCol::B_V] * b[BCol::B_DW] / dX.norm()) * dX * dX.transpose();
+  }
+  if (dim == 2) M(2, 2) = 1.0;
+  const bool ok = well_shaped(M, n, dim);
+  const Mat3 MinvT = ok ? Mat3(M.inverse().transpose())
+                        : Mat3(M.completeOrthogonalDecomposition().pseudoInverse().transpose());
+  for (int p = 0; p < n; p++) {
+    double *b = bd + p * NBOND;
+    const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
+    const Vec3 g = MinvT * ((b[BCol::B_V] * b[BCol::B_DW] / dX.norm()) * dX);
+    for (int k = 0; k < 3; k++) b[BCol::B_G + k] = g[k];
+  }
+  return ok;
+}
+
+// the correction needs partners spread over all directions, not on a line or plane
+bool PairTLSPH::well_shaped(const Mat3 &M, int n, int dim)
+{
+  if (n < dim + 1) return false;
+  if (dim == 2) {
+    const Eigen::Vector2d sv = Eigen::JacobiSVD<Eigen::Matrix2d>(M.block<2, 2>(0, 0)).singularValues();
+    return sv[1] > 0.05 * sv[0];
+  }
+  const Vec3 sv = Eigen::JacobiSVD<Mat3>(M).singularValues();
+  return sv[2] > 0.05 * sv[0];
+}
+
 // partner tags -> local indices of the closest image, once per reneighboring
 void PairTLSPH::resolve_partners()
 {
   int *mask = atom->mask;
   const int gbit = state->groupbit;
+  const double cutghost2 = neighbor->cutneighmax * neighbor->cutneighmax;
+  auto dist2 = [](const double *a, const double *b) {
+    return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+  };
   std::vector<tagint> lost;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & gbit)) continue;
     for (int p = 0; p < state->npartner[i]; p++) {
       int j = atom->map(state->partner[i][p]);
-      if (j < 0) {
+      if (j >= 0) j = domain->closest_image(i, j);
+      // beyond the ghost cutoff counts as lost on any rank count, found locally or not
+      if (j < 0 || dist2(atom->x[i], atom->x[j]) > cutghost2) {
         lost.push_back(atom->tag[i]);
         j = i;    // inert until the error below
-      } else
-        j = domain->closest_image(i, j);
+      }
       state->jlocal[i][p] = j;
     }
   }
@@ -463,6 +517,12 @@ void PairTLSPH::grow_output()
   memory->grow(hgerror, nmax_out, "tlsph:hgerror");
 }
 
+template <size_t... FL> constexpr auto PairTLSPH::eval_table(std::index_sequence<FL...>)
+{
+  using Eval = void (PairTLSPH::*)();
+  return std::array<Eval, sizeof...(FL)>{&PairTLSPH::eval<FL>...};
+}
+
 void PairTLSPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
@@ -471,10 +531,14 @@ void PairTLSPH::compute(int eflag, int vflag)
   if (output_requested) grow_output();
 
   int fl = output_requested ? OUT : 0;
+  bool fail_plastic = false;
   for (int t = 1; t <= atom->ntypes; t++) {
     if (mat[t].q1 > 0.0 || mat[t].q2 > 0.0) fl |= VISC;
     if (mat[t].Hg > 0.0) fl |= HG;
+    if (mat[t].fail_plastic > 0.0 || mat[t].fail_stretch > 0.0) fl |= FAIL;
+    fail_plastic = fail_plastic || mat[t].fail_plastic > 0.0;
   }
+  if (fail_plastic) comm->forward_comm(this);    // ghosts' plastic strain
   if (reset_up > 0.0 || reset_length > 0.0) {
     fl |= TRIP;
     if (atom->nmax > nmax_trip) {
@@ -484,14 +548,51 @@ void PairTLSPH::compute(int eflag, int vflag)
     for (int i = 0; i < atom->nlocal; i++) tripratio[i] = 0.0;
   }
   // the step's loops are instantiated for exactly the effects the scene enables
-  using Eval = void (PairTLSPH::*)();
-  static constexpr Eval table[16] = {
-      &PairTLSPH::eval<0>,  &PairTLSPH::eval<1>,  &PairTLSPH::eval<2>,  &PairTLSPH::eval<3>,
-      &PairTLSPH::eval<4>,  &PairTLSPH::eval<5>,  &PairTLSPH::eval<6>,  &PairTLSPH::eval<7>,
-      &PairTLSPH::eval<8>,  &PairTLSPH::eval<9>,  &PairTLSPH::eval<10>, &PairTLSPH::eval<11>,
-      &PairTLSPH::eval<12>, &PairTLSPH::eval<13>, &PairTLSPH::eval<14>, &PairTLSPH::eval<15>};
+  static constexpr auto table = eval_table(std::make_index_sequence<32>{});
   (this->*table[fl])();
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+int PairTLSPH::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  for (int k = 0; k < n; k++) buf[k] = state->state[list[k]][Col::EPSP];
+  return n;
+}
+
+void PairTLSPH::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) state->state[first + k][Col::EPSP] = buf[k];
+}
+
+// remove the bonds listed in gone (ascending) from i's active list; their tags join the
+// broken tags after the active ones, and the kernel correction is renormalised
+void PairTLSPH::break_bonds(int i, const std::vector<int> &gone)
+{
+  const int n = state->npartner[i], nb = state->ntags(i) - n;
+  tagint *tags = state->partner[i];
+  double *bd = state->bond[i];
+  int *jl = state->jlocal[i];
+  std::vector<tagint> brk(tags + n, tags + n + nb);
+  int keep = 0;
+  size_t g = 0;
+  for (int p = 0; p < n; p++) {
+    if (g < gone.size() && gone[g] == p) {
+      brk.push_back(tags[p]);
+      g++;
+      continue;
+    }
+    if (keep != p) {
+      tags[keep] = tags[p];
+      jl[keep] = jl[p];
+      std::copy(bd + p * NBOND, bd + (p + 1) * NBOND, bd + keep * NBOND);
+    }
+    keep++;
+  }
+  std::copy(brk.begin(), brk.end(), tags + keep);
+  state->npartner[i] = keep;
+  state->state[i][Col::NPARTNER] = keep;
+  state->state[i][Col::NBROKEN] = brk.size();
+  correct_gradients(i);
 }
 
 void PairTLSPH::set_reset_trigger(double up, double length)
@@ -531,6 +632,8 @@ template <int FL> void PairTLSPH::eval()
   double **st = state->state;
   double dtmin = 1.0e300;
   std::vector<tagint> bad;
+  std::vector<int> gone;
+  bigint nbroken = 0;
   if (FL & OUT) energy_elastic = 0.0;
 
   for (int i = 0; i < nlocal; i++) {
@@ -544,6 +647,7 @@ template <int FL> void PairTLSPH::eval()
     // Eq. 8-9: F and F-dot from the corrected gradients
     Mat3 F = Mat3::Zero(), Fd = Mat3::Zero();
     double trip2 = 0.0;
+    if (FL & FAIL) gone.clear();
     for (int p = 0; p < n; p++) {
       const int j = jl[p];
       const double *b = bd + p * NBOND;
@@ -551,9 +655,18 @@ template <int FL> void PairTLSPH::eval()
       const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
       F.noalias() += dx * g.transpose();
       Fd.noalias() += (Vec3(v[j][0], v[j][1], v[j][2]) - vi) * g.transpose();
-      if (FL & TRIP)    // reset trigger: change of the pair separation
-        trip2 = std::max(trip2, (dx - Vec3(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]))
-                                    .squaredNorm());
+      if (FL & (TRIP | FAIL)) {
+        const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
+        if (FL & TRIP)    // reset trigger: change of the pair separation
+          trip2 = std::max(trip2, (dx - dX).squaredNorm());
+        if (FL & FAIL) {    // separation: stretch or plastic strain of either side
+          const Material &mj = mat[type[j]];
+          if ((m.fail_stretch > 0.0 && dx.norm() > (1.0 + m.fail_stretch) * dX.norm()) ||
+              (m.fail_plastic > 0.0 && st[i][Col::EPSP] > m.fail_plastic) ||
+              (mj.fail_plastic > 0.0 && st[j][Col::EPSP] > mj.fail_plastic))
+            gone.push_back(p);
+        }
+      }
     }
     if (FL & TRIP) {
       const double vol = st[i][Col::VOL0];
@@ -623,12 +736,17 @@ template <int FL> void PairTLSPH::eval()
           const double mj = rmass ? rmass[j] : mass[type[j]];
           const Vec3 fv = viscosity_force(dx, dv, r, b[BCol::B_DW], h, mi, mj, rho_i, m.c0, m.q1, m.q2);
           fij += fv;
-          if (FL & OUT) work_viscous += dt * fv.dot(dv);
+          if ((FL & OUT) && advance) work_viscous += dt * fv.dot(dv);
         }
         if (FL & HG) {
           const Vec3 fh = hourglass_force(F, dX, dx, r, hgc * b[BCol::B_W]);
           fij += fh;
-          if (FL & OUT) work_hourglass += dt * fh.dot(dv);
+          // its work by the trapezoid rule: x moved by dt v(n+1/2) while the force went
+          // from f(n) to f(n+1); the previous force is kept with the bond
+          double *fho = state->bond[i] + p * NBOND + BCol::B_FH;
+          if ((FL & OUT) && advance)
+            work_hourglass += 0.5 * dt * (Vec3(fho[0], fho[1], fho[2]) + fh).dot(dv);
+          for (int k = 0; k < 3; k++) fho[k] = fh[k];
         }
         if (FL & OUT) {
           hg_num += b[BCol::B_W] * (F * dX - dx).norm() / dX.norm();
@@ -644,6 +762,10 @@ template <int FL> void PairTLSPH::eval()
     f[i][1] += fi[1];
     f[i][2] += fi[2];
 
+    if ((FL & FAIL) && !gone.empty()) {    // the bonds act this step, then separate
+      nbroken += gone.size();
+      break_bonds(i, gone);
+    }
     if (FL & OUT) {
       mat_to9(F, defgrad[i]);
       sym_to6(sigma, cauchy[i]);

@@ -14,6 +14,7 @@
 #include "tlsph_kernel.h"
 #include "tlsph_material.h"
 
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -67,9 +68,15 @@ class PairTLSPH : public Pair {
   double cut_factor;                  // ghost cutoff / support radius
   std::vector<double> hmax_type;      // largest support radius per type
 
-  enum { VISC = 1, HG = 2, OUT = 4, TRIP = 8 };    // effects a step evaluates
+  enum { VISC = 1, HG = 2, OUT = 4, TRIP = 8, FAIL = 16 };    // effects a step evaluates
   template <int FL> void eval();
+  template <size_t... FL> static constexpr auto eval_table(std::index_sequence<FL...>);
+  void break_bonds(int i, const std::vector<int> &gone);
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
   void resolve_partners();
+  bool correct_gradients(int i);
+  static bool well_shaped(const TLSPH::Mat3 &M, int n, int dim);
   double reset_up, reset_length;
   int nmax_trip;
   void grow_output();

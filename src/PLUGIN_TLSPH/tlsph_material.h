@@ -28,6 +28,9 @@ struct Material {
   // temperature: initial value, plastic heating dT = beta sigma_y d(eps_p) / (rho cp)
   double T_init = 0.0, heat_beta = 0.0, heat_cp = 0.0;
   bool T_given = false;
+  // material separation: a bond breaks when either particle's plastic strain exceeds
+  // fail_plastic or the bond's stretch |x_ij|/|X_ij| - 1 exceeds fail_stretch (0 = off)
+  double fail_plastic = 0.0, fail_stretch = 0.0;
   // effects (Eq. 13-14 and 16-18)
   double q1 = 0.0, q2 = 0.0, Hg = 0.0;
   // derived

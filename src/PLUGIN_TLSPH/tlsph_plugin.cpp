@@ -8,6 +8,7 @@
 #include "library.h"
 #include "tlsph_compat.h"
 
+#include "compute_tlsph_damage.h"
 #include "compute_tlsph_defgrad.h"
 #include "compute_tlsph_ellipsoid.h"
 #include "compute_tlsph_energy.h"
@@ -117,6 +118,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       &create_compute<ComputeTLSPHEllipsoid>);
   add(reg, lmp, handle, "compute", "tlsph/hgerror", "TLSPH hourglass error",
       &create_compute<ComputeTLSPHHgerror>);
+  add(reg, lmp, handle, "compute", "tlsph/damage", "TLSPH fraction of broken bonds",
+      &create_compute<ComputeTLSPHDamage>);
   add(reg, lmp, handle, "compute", "tlsph/energy", "TLSPH energy balance terms",
       &create_compute<ComputeTLSPHEnergy>);
   add_pair(reg, lmp, handle, "tlsph", "Total-Lagrangian SPH solid (Manson 2019)",

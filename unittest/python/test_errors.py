@@ -6,6 +6,7 @@ from conftest import STEEL, lmp
 
 BASE = """
 units si
+boundary s s s
 atom_style atomic
 {map}
 {newton}
@@ -51,6 +52,10 @@ CASES = [
     ("state_kw", dict(state="fix state all tlsph/state size 2"), ["tlsph/state", "'size'"]),
     ("cfl_big", dict(integ="fix int all tlsph/integrate cfl 2"), ["tlsph/integrate", "cfl"]),
     ("integ_kw", dict(integ="fix int all tlsph/integrate dt 2"), ["tlsph/integrate", "'dt'"]),
+    ("periodic_image", dict(map="atom_modify map array\nboundary p p p"), ["tlsph", "periodic image"]),
+    ("fail_kind", dict(coeff=f"1 1 {STEEL} failure creep 0.5"), ["tlsph", "'creep'"]),
+    ("fail_value", dict(coeff=f"1 1 {STEEL} failure stretch 0"), ["tlsph", "failure stretch"]),
+    ("heat_beta", dict(coeff=f"1 1 {STEEL} strength j2 0.5 0 heating 2 460"), ["tlsph", "beta"]),
     ("two_states", dict(state="fix s1 all tlsph/state\nfix s2 all tlsph/state"),
      ["tlsph/state"]),
 ]

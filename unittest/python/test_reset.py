@@ -43,7 +43,10 @@ def test_simple_shear_to_gamma_3_with_resets(tmp_path):
     extra = ("compute emax all reduce max c_e0[4]\n"
              "variable nr equal f_reset[1]\n"
              "fix p all print 1 \"$(step) ${nr} $(c_emax:%.12g)\" file hist.txt screen no\n")
-    run_affine(tmp_path, motion, steps, dt, "fix reset all tlsph/reset up 0.5", extra)
+    # the acute corners of a block sheared to gamma = 3 (18 degrees) need wider supports
+    # at their resets than the default ghost margin allows: cut_factor 2
+    run_affine(tmp_path, motion, steps, dt, "fix reset all tlsph/reset up 0.5", extra,
+               pair_args="cut_factor 2.0")
     d = read_dump(tmp_path / "out.dump")
     nres = d["f_state[24]"]
     assert nres.min() >= 5, nres.min()

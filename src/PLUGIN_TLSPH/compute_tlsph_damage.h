@@ -1,0 +1,23 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   TLSPH plugin: compute tlsph/damage (fraction of broken bonds per particle)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_COMPUTE_TLSPH_DAMAGE_H
+#define LMP_COMPUTE_TLSPH_DAMAGE_H
+
+#include "compute_tlsph_atom.h"
+
+namespace LAMMPS_NS {
+
+class ComputeTLSPHDamage : public ComputeTLSPHAtom {
+ public:
+  ComputeTLSPHDamage(class LAMMPS *lmp, int narg, char **arg) :
+      ComputeTLSPHAtom(lmp, narg, arg, 1) {}
+
+ protected:
+  void fill(int i, double *row) override;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
