@@ -24,3 +24,25 @@ foreach(t ${TLSPH_PYTESTS})
     ENVIRONMENT "TLSPH_HOST=${TLSPH_HOST};TLSPH_BUILD_DIR=${CMAKE_BINARY_DIR};TLSPH_ROOT=${PROJECT_SOURCE_DIR}"
     TIMEOUT 1200)
 endforeach()
+
+# STL reader and triangle geometry of fix tlsph/die (src/PLUGIN_TLSPH/tlsph_stl.cpp, no LAMMPS
+# dependency): GoogleTest cases, and a bounded fuzz run of the reader under AddressSanitizer and
+# UndefinedBehaviorSanitizer. fuzz/fuzz_stl.cpp is a libFuzzer target; g++ has no libFuzzer, so
+# fuzz/fuzz_driver.cpp feeds it a reproducible stream of mutated STL inputs (for a libFuzzer
+# build see the comment in fuzz_stl.cpp; clang: apt-get install clang).
+set(TLSPH_STL_SOURCE ${PROJECT_SOURCE_DIR}/src/PLUGIN_TLSPH/tlsph_stl.cpp)
+add_executable(tlsph_stl_unittests ${CMAKE_CURRENT_SOURCE_DIR}/stl/test_stl_geometry.cpp ${TLSPH_STL_SOURCE})
+target_include_directories(tlsph_stl_unittests PRIVATE ${PROJECT_SOURCE_DIR}/src/PLUGIN_TLSPH)
+target_link_libraries(tlsph_stl_unittests PRIVATE GTest::gtest_main Eigen3::Eigen)
+gtest_discover_tests(tlsph_stl_unittests TEST_PREFIX "gtest.")
+
+set(TLSPH_FUZZ_RUNS 200000 CACHE STRING "executions of the STL reader fuzz test")
+add_executable(tlsph_fuzz_stl ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_stl.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_driver.cpp ${TLSPH_STL_SOURCE})
+target_include_directories(tlsph_fuzz_stl PRIVATE ${PROJECT_SOURCE_DIR}/src/PLUGIN_TLSPH)
+target_link_libraries(tlsph_fuzz_stl PRIVATE Eigen3::Eigen)
+target_compile_options(tlsph_fuzz_stl PRIVATE -O1 -g -fsanitize=address,undefined
+  -fno-sanitize-recover=all -fno-omit-frame-pointer)
+target_link_options(tlsph_fuzz_stl PRIVATE -fsanitize=address,undefined)
+add_test(NAME fuzz.stl COMMAND tlsph_fuzz_stl ${TLSPH_FUZZ_RUNS})
+set_tests_properties(fuzz.stl PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" TIMEOUT 600)

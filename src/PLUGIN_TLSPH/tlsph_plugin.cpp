@@ -15,8 +15,10 @@
 #include "compute_tlsph_hgerror.h"
 #include "compute_tlsph_strain.h"
 #include "compute_tlsph_stress.h"
+#include "fix_tlsph_die.h"
 #include "fix_tlsph_integrate.h"
 #include "fix_tlsph_reset.h"
+#include "fix_tlsph_selfcontact.h"
 #include "fix_tlsph_state.h"
 #include "pair_tlsph.h"
 
@@ -108,6 +110,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       &create_fix<FixTLSPHReset>);
   add(reg, lmp, handle, "fix", "tlsph/integrate",
       "TLSPH velocity Verlet with CFL-adaptive time step", &create_fix<FixTLSPHIntegrate>);
+  add(reg, lmp, handle, "fix", "tlsph/die",
+      "TLSPH rigid STL die: motion, contact with friction, reaction, die-fill map",
+      &create_fix<FixTLSPHDie>);
+  add(reg, lmp, handle, "fix", "tlsph/selfcontact",
+      "TLSPH contact between non-partner particles (folds, separate bodies)",
+      &create_fix<FixTLSPHSelfContact>);
   add(reg, lmp, handle, "compute", "tlsph/stress", "TLSPH Cauchy stress, von Mises, pressure",
       &create_compute<ComputeTLSPHStress>);
   add(reg, lmp, handle, "compute", "tlsph/strain", "TLSPH Green-Lagrange or Hencky strain",

@@ -1,0 +1,720 @@
+/* ----------------------------------------------------------------------
+   TLSPH plugin: fix tlsph/die
+   One rigid die surface from an STL file. The die translates as prescribed (constant or
+   variable velocity, or position from variables, with a stroke limit); the particles of
+   the group feel a penalty contact force from it, applied in post_force, so the die works
+   with any integrator and with a CFL-adaptive time step. No particle is ever moved.
+
+   Per particle i with contact distance R = H_p r (r: radius keyword or l0/2, l0 = V0^(1/3))
+   and each contacting face k at distance d_k < R (overlap delta_k = R - d_k):
+     normal   f_k = 16/15 E_c sqrt(R) delta_k^(3/2)    (MACHDYN's law; Hertz, E* = 0.8 E_c)
+              k_k = df/ddelta = 8/5 E_c sqrt(R delta_k)
+     damping  f_k -= 2 zeta sqrt(m_i k_k) (v_rel . n_k), f_k >= 0
+     friction incremental tangential spring h (Cundall-Strack) with k_t = sum k_k,
+              |h| <= min(mu |F_n|, m_f k A_i), A_i = V0^(2/3)
+   Triangles sit in a BVH built in the die frame; a particle at x queries it at x - D(t).
+   Each rank indexes only the triangles near its particles (all ranks hold the mesh for
+   the die-fill map and the VTP output).
+------------------------------------------------------------------------- */
+
+#include "fix_tlsph_die.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_tlsph_state.h"
+#include "input.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+#include "variable.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <mpi.h>
+#include <stdexcept>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using TLSPH::Vec3;
+
+static constexpr int RESTART_VERSION = 1;
+static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
+
+FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), area_total(0.0), motion(Motion::NONE), stroke(0.0), Ec(0.0), Hp(1.0),
+    radius(0.0), damping(0.0), mu(0.0), mfactor(0.0), kshear(0.0), state(nullptr),
+    peratom(nullptr), face_steps(0), vtp_every(0), ncontact(0.0), maxpen(0.0), work(0.0),
+    reduced(0), fill_reduced(0)
+{
+  if (narg < 4) utils::missing_cmd_args(FLERR, "fix tlsph/die", error);
+  file = arg[3];
+  disp = vel = vcmd = step_disp = Vec3::Zero();
+  for (int k = 0; k < 3; k++) fsum[k] = fsum_prev[k] = 0.0;
+  for (double &g : global) g = 0.0;
+  index_lo = Vec3::Constant(1.0e300);
+  index_hi = Vec3::Constant(-1.0e300);
+
+  parse_keywords(narg, arg);
+
+  restart_global = 1;
+  restart_peratom = 1;
+  vector_flag = 1;
+  size_vector = 13;
+  global_freq = 1;
+  extvector = 0;
+  peratom_flag = 1;
+  size_peratom_cols = NOUT;
+  peratom_freq = 1;
+  maxexchange = NCOL;
+  if (vtp_every > 0) nevery = vtp_every;
+
+  FixTLSPHDie::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+}
+
+FixTLSPHDie::~FixTLSPHDie()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(peratom);
+}
+
+/* ----------------------------------------------------------------------
+   fix ID group tlsph/die file.stl stiffness Ec [keyword value ...]
+------------------------------------------------------------------------- */
+
+void FixTLSPHDie::parse_keywords(int narg, char **arg)
+{
+  double scale = 1.0, angle = 0.0;
+  Vec3 axis(0.0, 0.0, 1.0), shift = Vec3::Zero();
+  auto need = [&](int iarg, int n, const char *key) {
+    if (iarg + n >= narg)
+      utils::missing_cmd_args(FLERR, std::string("fix tlsph/die ") + key, error);
+  };
+  auto num = [&](int k) { return utils::numeric(FLERR, arg[k], false, lmp); };
+  auto positive = [&](double value, const char *key) {
+    if (!(value > 0.0)) error->all(FLERR, "Fix tlsph/die {} must be > 0, got {}", key, value);
+    return value;
+  };
+  auto nonneg = [&](double value, const char *key) {
+    if (!(value >= 0.0)) error->all(FLERR, "Fix tlsph/die {} must be >= 0, got {}", key, value);
+    return value;
+  };
+
+  int iarg = 4;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (key == "scale") {
+      need(iarg, 1, "scale");
+      scale = positive(num(iarg + 1), "scale");
+      iarg += 2;
+    } else if (key == "rotate") {
+      need(iarg, 4, "rotate");
+      axis = Vec3(num(iarg + 1), num(iarg + 2), num(iarg + 3));
+      angle = num(iarg + 4);
+      if (!(axis.norm() > 0.0)) error->all(FLERR, "Fix tlsph/die rotate axis must be nonzero");
+      iarg += 5;
+    } else if (key == "translate" || key == "offset") {
+      need(iarg, 3, key.c_str());
+      shift = Vec3(num(iarg + 1), num(iarg + 2), num(iarg + 3));
+      iarg += 4;
+    } else if (key == "velocity" || key == "move") {
+      need(iarg, 3, key.c_str());
+      if (motion != Motion::NONE)
+        error->all(FLERR, "Fix tlsph/die: give only one of velocity and move");
+      motion = key == "velocity" ? Motion::VELOCITY : Motion::MOVE;
+      for (int k = 0; k < 3; k++) parse_component(arg[iarg + 1 + k], comp[k]);
+      iarg += 4;
+    } else if (key == "stroke") {
+      need(iarg, 1, "stroke");
+      stroke = positive(num(iarg + 1), "stroke");
+      iarg += 2;
+    } else if (key == "stiffness") {
+      need(iarg, 1, "stiffness");
+      Ec = positive(num(iarg + 1), "stiffness");
+      iarg += 2;
+    } else if (key == "hertz") {
+      need(iarg, 1, "hertz");
+      Hp = positive(num(iarg + 1), "hertz");
+      iarg += 2;
+    } else if (key == "radius") {
+      need(iarg, 1, "radius");
+      radius = positive(num(iarg + 1), "radius");
+      iarg += 2;
+    } else if (key == "damping") {
+      need(iarg, 1, "damping");
+      damping = nonneg(num(iarg + 1), "damping");
+      iarg += 2;
+    } else if (key == "friction") {
+      need(iarg, 1, "friction");
+      mu = nonneg(num(iarg + 1), "friction");
+      iarg += 2;
+    } else if (key == "friction_factor") {
+      need(iarg, 1, "friction_factor");
+      mfactor = nonneg(num(iarg + 1), "friction_factor");
+      if (mfactor > 1.0) error->all(FLERR, "Fix tlsph/die friction_factor must be <= 1, got {}", mfactor);
+      iarg += 2;
+    } else if (key == "shear_yield") {
+      need(iarg, 1, "shear_yield");
+      kshear = positive(num(iarg + 1), "shear_yield");
+      iarg += 2;
+    } else if (key == "vtp") {
+      need(iarg, 2, "vtp");
+      vtp_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (vtp_every <= 0) error->all(FLERR, "Fix tlsph/die vtp interval must be > 0");
+      vtp_prefix = arg[iarg + 2];
+      iarg += 3;
+    } else
+      error->all(FLERR,
+                 "Unknown fix tlsph/die keyword '{}'; expected scale, rotate, translate, "
+                 "velocity, move, stroke, stiffness, hertz, radius, damping, friction, "
+                 "friction_factor, shear_yield or vtp",
+                 key);
+  }
+  if (Ec <= 0.0) error->all(FLERR, "Fix tlsph/die needs the contact stiffness: stiffness E_c");
+  if (mfactor > 0.0 && kshear <= 0.0)
+    error->all(FLERR, "Fix tlsph/die friction_factor needs the shear yield stress: shear_yield k "
+                      "(k = sigma_y / sqrt(3))");
+  load_mesh(scale, axis, angle, shift);
+}
+
+void FixTLSPHDie::parse_component(const char *word, Component &c)
+{
+  if (strncmp(word, "v_", 2) == 0)
+    c.var = word + 2;
+  else
+    c.value = utils::numeric(FLERR, word, false, lmp);
+}
+
+// rank 0 reads the file; every rank gets the mesh, placed: x = R(axis, angle) (scale X) + shift
+void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const Vec3 &shift)
+{
+  std::string msg;
+  if (comm->me == 0) {
+    try {
+      mesh = TLSPH::read_stl(file);
+    } catch (std::exception &e) {
+      msg = e.what();
+    }
+  }
+  int len = msg.size();
+  MPI_Bcast(&len, 1, MPI_INT, 0, world);
+  if (len > 0) {
+    msg.resize(len);
+    MPI_Bcast(&msg[0], len, MPI_CHAR, 0, world);
+    error->all(FLERR, "Fix tlsph/die: {}", msg);
+  }
+  int sizes[4] = {(int) mesh.vertices.size(), (int) mesh.faces.size(), mesh.ndegenerate,
+                  (int) mesh.binary};
+  MPI_Bcast(sizes, 4, MPI_INT, 0, world);
+  mesh.vertices.resize(sizes[0]);
+  mesh.faces.resize(sizes[1]);
+  mesh.ndegenerate = sizes[2];
+  mesh.binary = sizes[3];
+  MPI_Bcast(mesh.vertices.data(), 3 * sizes[0], MPI_DOUBLE, 0, world);
+  MPI_Bcast(mesh.faces.data(), 3 * sizes[1], MPI_INT, 0, world);
+
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(angle * M_PI / 180.0, axis.normalized()).toRotationMatrix();
+  for (Vec3 &v : mesh.vertices) v = rot * (scale * v) + shift;
+
+  const int nf = mesh.faces.size();
+  face_area.resize(nf);
+  area_total = 0.0;
+  Vec3 lo = mesh.vertices[0], hi = lo;
+  for (const Vec3 &v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  for (int f = 0; f < nf; f++) {
+    const auto &t = mesh.faces[f];
+    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    face_area[f] = 0.5 * (b - a).cross(c - a).norm();
+    area_total += face_area[f];
+  }
+  face_fn.assign(nf, 0.0);
+  face_touched.assign(nf, 0.0);
+  face_pen.assign(nf, 0.0);
+
+  if (comm->me == 0) {
+    utils::logmesg(lmp,
+                   "fix tlsph/die {}: '{}' ({} STL), {} faces, {} vertices, area {:.6g}, "
+                   "placed box ({:.6g} {:.6g} {:.6g}) - ({:.6g} {:.6g} {:.6g})\n",
+                   id, file, mesh.binary ? "binary" : "ASCII", nf, sizes[0], area_total, lo[0],
+                   lo[1], lo[2], hi[0], hi[1], hi[2]);
+    if (mesh.ndegenerate > 0)
+      error->warning(FLERR, "Fix tlsph/die {}: {} degenerate facets in '{}' skipped", id,
+                     mesh.ndegenerate, file);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixTLSPHDie::setmask()
+{
+  int mask = POST_FORCE;
+  if (vtp_every > 0) mask |= END_OF_STEP;
+  return mask;
+}
+
+void FixTLSPHDie::init()
+{
+  if (domain->dimension != 3) error->all(FLERR, "Fix tlsph/die requires a 3d simulation");
+  for (auto &c : comp) {
+    if (c.var.empty()) continue;
+    c.ivar = input->variable->find(c.var.c_str());
+    if (c.ivar < 0) error->all(FLERR, "Fix tlsph/die: variable '{}' does not exist", c.var);
+    if (!input->variable->equalstyle(c.ivar))
+      error->all(FLERR, "Fix tlsph/die: variable '{}' is not equal-style", c.var);
+  }
+  state = nullptr;
+  if (radius <= 0.0 || mfactor > 0.0) {
+    auto fixes = modify->get_fix_by_style("^tlsph/state$");
+    if (fixes.size() != 1)
+      error->all(FLERR, "Fix tlsph/die takes the particle spacing from fix tlsph/state: define "
+                        "one, or give radius (and no friction_factor)");
+    state = dynamic_cast<FixTLSPHState *>(fixes[0]);
+  }
+}
+
+void FixTLSPHDie::setup(int vflag)
+{
+  if (motion == Motion::MOVE) disp = eval_components();
+  if (motion == Motion::VELOCITY) vcmd = eval_components();
+  step_disp = Vec3::Zero();
+  post_force(vflag);
+}
+
+/* ----------------------------------------------------------------------
+   die motion over the step that ends now (time t + dt): D from the position variables,
+   or D += dt (V(t) + V(t + dt)) / 2; then |D| <= stroke. vel = change of D / dt.
+------------------------------------------------------------------------- */
+
+Vec3 FixTLSPHDie::eval_components()
+{
+  modify->clearstep_compute();
+  Vec3 out;
+  for (int k = 0; k < 3; k++)
+    out[k] = comp[k].ivar >= 0 ? input->variable->compute_equal(comp[k].ivar) : comp[k].value;
+  modify->addstep_compute(update->ntimestep + 1);
+  return out;
+}
+
+void FixTLSPHDie::advance_motion()
+{
+  if (motion == Motion::NONE) return;
+  const double dt = update->dt;
+  Vec3 target;
+  if (motion == Motion::MOVE) {
+    target = eval_components();
+  } else {
+    const Vec3 vnew = eval_components();
+    target = disp + (0.5 * dt) * (vcmd + vnew);
+    vcmd = vnew;
+  }
+  if (stroke > 0.0 && target.norm() > stroke) {
+    target *= stroke / target.norm();
+    if ((target - disp).norm() <= 1.0e-12 * stroke) target = disp;    // dwell at the stroke
+  }
+  step_disp = target - disp;
+  disp = target;
+  vel = step_disp / dt;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixTLSPHDie::contact_radius(int i) const
+{
+  if (radius > 0.0) return Hp * radius;
+  double vol = state->state[i][FixTLSPHState::VOL0];
+  if (vol <= 0.0) vol = state->state[i][FixTLSPHState::VOLINIT];
+  if (vol <= 0.0)
+    error->one(FLERR, "Fix tlsph/die: atom {} has no reference volume yet; give radius",
+               atom->tag[i]);
+  return Hp * 0.5 * std::cbrt(vol);
+}
+
+// contact distances of this step's particles; (re)select this rank's triangles when its
+// particles (die frame) leave the indexed box
+void FixTLSPHDie::update_index()
+{
+  double **x = atom->x;
+  Vec3 lo = Vec3::Constant(1.0e300), hi = Vec3::Constant(-1.0e300);
+  double rmax = 0.0;
+  rad.resize(atom->nlocal);
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double r = rad[i] = contact_radius(i);
+    const Vec3 p = Vec3(x[i][0], x[i][1], x[i][2]) - disp;
+    if (!p.allFinite()) continue;    // a diverged particle finds no contact either
+    lo = lo.cwiseMin(p - Vec3::Constant(r));
+    hi = hi.cwiseMax(p + Vec3::Constant(r));
+    rmax = std::max(rmax, r);
+  }
+  if (rmax == 0.0) return;
+  if ((lo.array() >= index_lo.array()).all() && (hi.array() <= index_hi.array()).all()) return;
+
+  const Vec3 margin = Vec3::Constant(4.0 * rmax + neighbor->skin);
+  index_lo = lo - margin;
+  index_hi = hi + margin;
+  std::vector<TLSPH::TriangleIndex::Triangle> mine;
+  for (int f = 0; f < (int) mesh.faces.size(); f++) {
+    const auto &t = mesh.faces[f];
+    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const Vec3 tlo = a.cwiseMin(b).cwiseMin(c), thi = a.cwiseMax(b).cwiseMax(c);
+    if ((thi.array() >= index_lo.array()).all() && (tlo.array() <= index_hi.array()).all())
+      mine.push_back({a, b, c, f});
+  }
+  index.build(std::move(mine));
+}
+
+/* ----------------------------------------------------------------------
+   contacts of a particle at p (die frame) with contact distance R: every face closer
+   than R, nearest first, except a face whose closest point is not in front of an
+   already accepted contact plane (the shared edge of a flat or convex pair of faces) or
+   whose normal is within 30 degrees of an accepted one (facets of one curved surface)
+------------------------------------------------------------------------- */
+
+void FixTLSPHDie::find_contacts(const Vec3 &p, double R)
+{
+  cand.clear();
+  accepted.clear();
+  index.query(p, R, [&](const TLSPH::TriangleIndex::Triangle &t) {
+    const Vec3 cp = TLSPH::closest_point_on_triangle(p, t.a, t.b, t.c);
+    const Vec3 d = p - cp;
+    const double dist = d.norm();
+    if (!(dist < R)) return;
+    const Vec3 n = dist > 1.0e-12 * R ? Vec3(d / dist) : (t.b - t.a).cross(t.c - t.a).normalized();
+    cand.push_back({cp, n, dist, t.id});
+  });
+  std::sort(cand.begin(), cand.end(), [](const Contact &u, const Contact &v) {
+    return u.dist < v.dist || (u.dist == v.dist && u.face < v.face);
+  });
+  const double tol = 1.0e-9 * R;
+  for (const Contact &c : cand) {
+    bool keep = true;
+    for (const Contact &a : accepted)
+      if (a.n.dot(c.cp - a.cp) <= tol || a.n.dot(c.n) > COS_SAME_FACE) keep = false;
+    if (keep) accepted.push_back(c);
+  }
+}
+
+// contact force on owned particle i: normal law per face, friction on the resultant
+void FixTLSPHDie::contact(int i)
+{
+  double *pa = peratom[i];
+  const double R = rad[i];
+  const Vec3 p = Vec3(atom->x[i][0], atom->x[i][1], atom->x[i][2]) - disp;
+  accepted.clear();
+  if (p.allFinite()) find_contacts(p, R);
+  if (accepted.empty()) {
+    for (int k = 0; k < NCOL; k++) pa[k] = 0.0;
+    return;
+  }
+  const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+  const Vec3 vrel = Vec3(atom->v[i][0], atom->v[i][1], atom->v[i][2]) - vel;
+  const double c_hertz = 16.0 / 15.0 * Ec * std::sqrt(R);
+  const bool tally = !update->setupflag;
+  Vec3 Fn = Vec3::Zero();
+  double kn_sum = 0.0;
+  for (const Contact &c : accepted) {
+    const double delta = R - c.dist;
+    const double f_el = c_hertz * delta * std::sqrt(delta);          // 16/15 E_c sqrt(R) delta^1.5
+    const double kn = 1.6 * Ec * std::sqrt(R * delta);               // d f_el / d delta
+    const double f_d = -2.0 * damping * std::sqrt(m * kn) * vrel.dot(c.n);
+    const double f = std::max(f_el + f_d, 0.0);
+    Fn += f * c.n;
+    kn_sum += kn;
+    if (tally) face_fn[c.face] += f;
+    face_touched[c.face] = 1.0;
+    face_pen[c.face] = std::max(face_pen[c.face], delta);
+    maxpen = std::max(maxpen, delta);
+  }
+  const Vec3 F = Fn + friction(pa + HIST, Fn, kn_sum, vrel, m, i);
+  for (int k = 0; k < 3; k++) {
+    atom->f[i][k] += F[k];
+    pa[FX + k] = F[k];
+    fsum[k] += F[k];
+  }
+  pa[FLAG] = 1.0;
+  ncontact += 1.0;
+}
+
+/* ----------------------------------------------------------------------
+   friction: tangential force h (history) rotated into the tangent plane of the normal
+   resultant, incremented by -k_t v_t dt and capped at min(mu |Fn|, m_f k A) (slip);
+   while it sticks a viscous part -2 zeta sqrt(m k_t) v_t is added (capped too).
+   The history moves only in real time steps, not in a run's setup.
+------------------------------------------------------------------------- */
+
+Vec3 FixTLSPHDie::friction(double *hist, const Vec3 &Fn, double kt, const Vec3 &vrel,
+                           double m, int i)
+{
+  const double fn = Fn.norm();
+  if ((mu == 0.0 && mfactor == 0.0) || fn == 0.0) {
+    hist[0] = hist[1] = hist[2] = 0.0;
+    return Vec3::Zero();
+  }
+  const Vec3 n = Fn / fn;
+  Vec3 h(hist[0], hist[1], hist[2]);
+  const double hnorm = h.norm();
+  h -= h.dot(n) * n;
+  if (h.norm() > 0.0) h *= hnorm / h.norm();
+  const Vec3 vt = vrel - vrel.dot(n) * n;
+  const bool advance = !update->setupflag;
+  if (advance) h -= (kt * update->dt) * vt;
+
+  double cap = mu > 0.0 ? mu * fn : 1.0e300;
+  if (mfactor > 0.0) {
+    const double area = std::pow(state->state[i][FixTLSPHState::VOL0], 2.0 / 3.0);
+    cap = std::min(cap, mfactor * kshear * area);
+  }
+  Vec3 ft;
+  if (h.norm() > cap) {
+    h *= cap / h.norm();    // slip
+    ft = h;
+  } else {
+    ft = h - (2.0 * damping * std::sqrt(m * kt)) * vt;
+    if (ft.norm() > cap) ft *= cap / ft.norm();
+  }
+  if (advance)
+    for (int k = 0; k < 3; k++) hist[k] = h[k];
+  return ft;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixTLSPHDie::post_force(int /*vflag*/)
+{
+  if (!update->setupflag) advance_motion();
+  update_index();
+  for (double &s : fsum) s = 0.0;
+  ncontact = maxpen = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (atom->mask[i] & groupbit)
+      contact(i);
+    else
+      for (int k = 0; k < NCOL; k++) peratom[i][k] = 0.0;
+  }
+  // work the die does on the particles over the step (trapezoid in the force)
+  for (int k = 0; k < 3; k++) {
+    work += 0.5 * (fsum[k] + fsum_prev[k]) * step_disp[k];
+    fsum_prev[k] = fsum[k];
+  }
+  step_disp = Vec3::Zero();
+  if (!update->setupflag) face_steps++;
+  reduced = fill_reduced = 0;
+}
+
+void FixTLSPHDie::end_of_step()
+{
+  write_vtp();
+}
+
+/* ----------------------------------------------------------------------
+   global vector: 1-3 reaction force on the die (= minus the contact forces on the
+   particles), 4-6 die displacement, 7-9 die velocity, 10 work done by the die on the
+   particles, 11 particles in contact, 12 die-fill fraction, 13 max penetration
+------------------------------------------------------------------------- */
+
+void FixTLSPHDie::reduce_tallies()
+{
+  double loc[5] = {fsum[0], fsum[1], fsum[2], ncontact, work}, all[5];
+  MPI_Allreduce(loc, all, 5, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < 3; k++) global[k] = -all[k];
+  global[9] = all[4];
+  global[10] = all[3];
+  MPI_Allreduce(&maxpen, &global[12], 1, MPI_DOUBLE, MPI_MAX, world);
+  reduced = 1;
+}
+
+double FixTLSPHDie::fill_fraction()
+{
+  std::vector<double> touched(face_touched.size());
+  MPI_Allreduce(face_touched.data(), touched.data(), touched.size(), MPI_DOUBLE, MPI_MAX, world);
+  double a = 0.0;
+  for (size_t f = 0; f < touched.size(); f++) a += touched[f] * face_area[f];
+  fill_reduced = 1;
+  return a / area_total;
+}
+
+double FixTLSPHDie::compute_vector(int n)
+{
+  if (n >= 3 && n <= 5) return disp[n - 3];
+  if (n >= 6 && n <= 8) return vel[n - 6];
+  if (n == 11) {
+    if (!fill_reduced) global[11] = fill_fraction();
+    return global[11];
+  }
+  if (!reduced) reduce_tallies();
+  return global[n];
+}
+
+/* ----------------------------------------------------------------------
+   VTP die-surface map: the die at its current position, per face the contact pressure
+   (normal force averaged over the steps since the last map, per face area), whether the
+   face was ever touched, and its largest penetration so far
+------------------------------------------------------------------------- */
+
+void FixTLSPHDie::write_vtp()
+{
+  const int nf = mesh.faces.size();
+  std::vector<double> fn(nf), touched(nf), pen(nf);
+  MPI_Reduce(face_fn.data(), fn.data(), nf, MPI_DOUBLE, MPI_SUM, 0, world);
+  MPI_Reduce(face_touched.data(), touched.data(), nf, MPI_DOUBLE, MPI_MAX, 0, world);
+  MPI_Reduce(face_pen.data(), pen.data(), nf, MPI_DOUBLE, MPI_MAX, 0, world);
+  const int steps = std::max(face_steps, 1);
+  std::fill(face_fn.begin(), face_fn.end(), 0.0);
+  face_steps = 0;
+  if (comm->me != 0) return;
+
+  const std::string name = fmt::format("{}.{}.vtp", vtp_prefix, update->ntimestep);
+  FILE *fp = fopen(name.c_str(), "w");
+  if (!fp) error->one(FLERR, "Fix tlsph/die: cannot write VTP file '{}': {}", name, utils::getsyserror());
+  const int nv = mesh.vertices.size();
+  utils::print(fp,
+             "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
+             "byte_order=\"LittleEndian\">\n<PolyData>\n<Piece NumberOfPoints=\"{}\" "
+             "NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"{}\">\n"
+             "<Points>\n<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
+             "format=\"ascii\">\n",
+             nv, nf);
+  for (const Vec3 &v : mesh.vertices) {
+    const Vec3 x = v + disp;
+    utils::print(fp, "{:.10g} {:.10g} {:.10g}\n", x[0], x[1], x[2]);
+  }
+  utils::print(fp, "</DataArray>\n</Points>\n<CellData Scalars=\"Pressure\">\n"
+                 "<DataArray type=\"Float64\" Name=\"Pressure\" format=\"ascii\">\n");
+  for (int f = 0; f < nf; f++) utils::print(fp, "{:.10g}\n", fn[f] / (steps * face_area[f]));
+  utils::print(fp, "</DataArray>\n<DataArray type=\"Int32\" Name=\"Contact\" format=\"ascii\">\n");
+  for (int f = 0; f < nf; f++) utils::print(fp, "{}\n", touched[f] > 0.0 ? 1 : 0);
+  utils::print(fp, "</DataArray>\n<DataArray type=\"Float64\" Name=\"MaxPenetration\" "
+                 "format=\"ascii\">\n");
+  for (int f = 0; f < nf; f++) utils::print(fp, "{:.10g}\n", pen[f]);
+  utils::print(fp, "</DataArray>\n</CellData>\n<Polys>\n<DataArray type=\"Int32\" "
+                 "Name=\"connectivity\" format=\"ascii\">\n");
+  for (const auto &t : mesh.faces) utils::print(fp, "{} {} {}\n", t[0], t[1], t[2]);
+  utils::print(fp, "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
+  for (int f = 0; f < nf; f++) utils::print(fp, "{}\n", 3 * (f + 1));
+  utils::print(fp, "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n");
+  fclose(fp);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixTLSPHDie::grow_arrays(int nmax)
+{
+  memory->grow(peratom, nmax, NCOL, "tlsph/die:peratom");
+  array_atom = peratom;
+}
+
+void FixTLSPHDie::copy_arrays(int i, int j, int /*delflag*/)
+{
+  memcpy(peratom[j], peratom[i], NCOL * sizeof(double));
+}
+
+void FixTLSPHDie::set_arrays(int i)
+{
+  for (int k = 0; k < NCOL; k++) peratom[i][k] = 0.0;
+}
+
+int FixTLSPHDie::pack_exchange(int i, double *buf)
+{
+  for (int k = 0; k < NCOL; k++) buf[k] = peratom[i][k];
+  return NCOL;
+}
+
+int FixTLSPHDie::unpack_exchange(int nlocal, double *buf)
+{
+  for (int k = 0; k < NCOL; k++) peratom[nlocal][k] = buf[k];
+  return NCOL;
+}
+
+/* ----------------------------------------------------------------------
+   restart: global record = version, face count, D, V, commanded V, work, then per face
+   touched flag and max penetration; per-atom record = length, then the NCOL columns
+------------------------------------------------------------------------- */
+
+void FixTLSPHDie::write_restart(FILE *fp)
+{
+  const int nf = mesh.faces.size();
+  std::vector<double> list(12 + 2 * nf);
+  MPI_Allreduce(&work, &list[11], 1, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(face_touched.data(), &list[12], nf, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(face_pen.data(), &list[12 + nf], nf, MPI_DOUBLE, MPI_MAX, world);
+  if (comm->me != 0) return;
+  list[0] = RESTART_VERSION;
+  list[1] = nf;
+  for (int k = 0; k < 3; k++) {
+    list[2 + k] = disp[k];
+    list[5 + k] = vel[k];
+    list[8 + k] = vcmd[k];
+  }
+  const int size = list.size() * sizeof(double);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list.data(), sizeof(double), list.size(), fp);
+}
+
+void FixTLSPHDie::restart(char *buf)
+{
+  const auto *list = (double *) buf;
+  const int nf = mesh.faces.size();
+  if (static_cast<int>(list[0]) != RESTART_VERSION)
+    error->all(FLERR, "Fix tlsph/die: restart record version {}, this plugin reads {}",
+               static_cast<int>(list[0]), RESTART_VERSION);
+  if (static_cast<int>(list[1]) != nf)
+    error->all(FLERR, "Fix tlsph/die {}: restart file has a die with {} faces, '{}' has {}", id,
+               static_cast<int>(list[1]), file, nf);
+  for (int k = 0; k < 3; k++) {
+    disp[k] = list[2 + k];
+    vel[k] = list[5 + k];
+    vcmd[k] = list[8 + k];
+  }
+  work = comm->me == 0 ? list[11] : 0.0;
+  for (int f = 0; f < nf; f++) {
+    face_touched[f] = list[12 + f];
+    face_pen[f] = list[12 + nf + f];
+  }
+}
+
+int FixTLSPHDie::pack_restart(int i, double *buf)
+{
+  buf[0] = NCOL + 1;
+  for (int k = 0; k < NCOL; k++) buf[k + 1] = peratom[i][k];
+  return NCOL + 1;
+}
+
+void FixTLSPHDie::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  m++;
+  for (int k = 0; k < NCOL; k++) peratom[nlocal][k] = extra[nlocal][m++];
+}
+
+int FixTLSPHDie::size_restart(int /*nlocal*/)
+{
+  return NCOL + 1;
+}
+
+int FixTLSPHDie::maxsize_restart()
+{
+  return NCOL + 1;
+}
+
+double FixTLSPHDie::memory_usage()
+{
+  double bytes = (double) atom->nmax * NCOL * sizeof(double);
+  bytes += (double) mesh.faces.size() * (4 * sizeof(double) + sizeof(mesh.faces[0]));
+  bytes += (double) mesh.vertices.size() * sizeof(Vec3);
+  bytes += (double) index.triangles().size() * sizeof(TLSPH::TriangleIndex::Triangle) * 2;
+  return bytes;
+}

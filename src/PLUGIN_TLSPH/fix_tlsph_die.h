@@ -1,0 +1,109 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   TLSPH plugin: fix tlsph/die
+   A rigid die read from an STL file: prescribed translation, penalty contact with the
+   particles of the group (Hertz-type normal law, damping, Coulomb and friction-factor
+   friction with per-particle stick/slip history), die reaction, die-fill map as VTP.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_TLSPH_DIE_H
+#define LMP_FIX_TLSPH_DIE_H
+
+#include "fix.h"
+#include "tlsph_stl.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixTLSPHDie : public Fix {
+ public:
+  FixTLSPHDie(class LAMMPS *, int, char **);
+  ~FixTLSPHDie() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  void end_of_step() override;
+  double compute_vector(int) override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+ private:
+  // per-atom columns: 1-3 contact force, 4 in-contact flag (output); 5-7 friction history
+  enum { FX = 0, FLAG = 3, HIST = 4, NCOL = 7, NOUT = 4 };
+  enum class Motion { NONE, VELOCITY, MOVE };
+  struct Component {    // one motion component: a constant or an equal-style variable
+    double value = 0.0;
+    std::string var;
+    int ivar = -1;
+  };
+  struct Contact {      // one particle-face contact
+    TLSPH::Vec3 cp, n;
+    double dist;
+    int face;
+  };
+
+  // geometry: the placed mesh (die frame = lab frame at zero displacement)
+  std::string file;
+  TLSPH::Mesh mesh;
+  std::vector<double> face_area;
+  double area_total;
+  TLSPH::TriangleIndex index;           // this rank's triangles, die frame
+  TLSPH::Vec3 index_lo, index_hi;       // die-frame box whose triangles the index holds
+
+  // motion
+  Motion motion;
+  Component comp[3];
+  double stroke;
+  TLSPH::Vec3 disp, vel, vcmd, step_disp;
+
+  // contact law
+  double Ec, Hp, radius, damping, mu, mfactor, kshear;
+  class FixTLSPHState *state;
+
+  // per-atom and per-face data
+  double **peratom;
+  std::vector<double> face_fn, face_touched, face_pen;
+  int face_steps;
+
+  // VTP die-surface map
+  int vtp_every;
+  std::string vtp_prefix;
+
+  // tallies of this rank: force on the particles, contacts, max penetration, work
+  double fsum[3], fsum_prev[3], ncontact, maxpen, work;
+  double global[13];
+  int reduced, fill_reduced;
+  std::vector<Contact> cand, accepted;
+  std::vector<double> rad;    // contact distance R of each local particle, this step
+
+  void parse_keywords(int, char **);
+  void parse_component(const char *, Component &);
+  void load_mesh(double, const TLSPH::Vec3 &, double, const TLSPH::Vec3 &);
+  void advance_motion();
+  TLSPH::Vec3 eval_components();
+  double contact_radius(int) const;
+  void update_index();
+  void find_contacts(const TLSPH::Vec3 &, double);
+  void contact(int);
+  TLSPH::Vec3 friction(double *, const TLSPH::Vec3 &, double, const TLSPH::Vec3 &, double, int);
+  void reduce_tallies();
+  double fill_fraction();
+  void write_vtp();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

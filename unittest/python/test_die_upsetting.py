@@ -1,0 +1,107 @@
+"""fix tlsph/die oracle 5 (issue 5): upsetting of a steel cylinder (paper Table 2:
+sigma_y 0.5 GPa, H 0.002 GPa) between two flat STL dies, the upper one moving down.
+
+Frictionless: F = sigma(eps) A0 h0 / h, eps = ln(h0 / h). Coulomb friction mu: the slab
+estimate F = sigma(eps) A (1 + mu D / (3 h)), A = A0 h0 / h, D = sqrt(4 A / pi); the
+cylinder barrels. A0 = particles per layer x l0^2, h = die gap.
+
+Viscosity and hourglass control are off: at 20 m/s artificial viscosity would add about
+rho q1 c0 h eps-dot to the flow stress, which is not what these oracles measure.
+The frictionless case uses a tall cylinder (h0 = 2 D0): the first particle layer at each
+die deforms less than the rest in pair tlsph (a surface-layer effect that shrinks with the
+resolution), which acts like friction and grows with D/h.
+"""
+import numpy as np
+import pytest
+
+import stlgen
+from conftest import STEEL, lmp, read_dump
+
+L0 = 0.75
+SIGMA_Y, H = 0.5, 0.002
+
+
+def upset(tmp_path, radius, height, mu, stroke, steps, speed=20.0):
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    stlgen.write_binary(tmp_path / "plane.stl", stlgen.plane(half=20.0, n=4))
+    script = f"""
+units si
+atom_style atomic
+atom_modify map array
+comm_modify vel yes
+boundary s s s
+lattice sc {L0}
+region box block -12 12 -12 12 -1 {height + 1} units box
+create_box 1 box
+region cyl cylinder z 0 0 {radius} -0.01 {height - L0 + 0.01} units box
+create_atoms 1 region cyl
+displace_atoms all move 0 0 {L0 / 2} units box
+mass 1 {7.7e-6 * L0 ** 3}
+pair_style tlsph
+pair_coeff 1 1 {STEEL} skr 2.01 strength j2 {SIGMA_Y} {H}
+fix state all tlsph/state
+fix low all tlsph/die plane.stl stiffness 80 damping 0.5 friction {mu}
+fix top all tlsph/die plane.stl translate 0 0 {height} stiffness 80 damping 0.5 friction {mu} &
+    velocity 0 0 -{speed} stroke {stroke}
+fix int all tlsph/integrate cfl 0.3
+variable h equal {height}+f_top[6]
+variable F equal f_top[3]
+variable Fl equal -f_low[3]
+fix avg all ave/time 10 10 100 v_h v_F v_Fl
+fix p all print 100 "$(f_avg[1]:%.12g) $(f_avg[2]:%.12g) $(f_avg[3]:%.12g)" file force.txt screen no
+run {steps}
+write_dump all custom final.dump id x y z modify format float %.15g
+"""
+    run = lmp(script, tmp_path)
+    n = int(next(l.split()[1] for l in run.out.splitlines() if l.startswith("Created")
+                 and l.split()[-1] == "atoms"))
+    layers = int(round(height / L0))
+    h, F, F_low = np.loadtxt(tmp_path / "force.txt")[1:].T
+    return dict(A0=n / layers * L0 ** 2, h0=height, h=h, F=F, F_low=F_low,
+                dump=read_dump(tmp_path / "final.dump"), layers=layers)
+
+
+def flow_stress(h0, h):
+    return SIGMA_Y + H * np.log(h0 / h)
+
+
+def bulge(d, layers):
+    """Barrelling: largest radius of the middle layers minus that of the end layers."""
+    z, r = d["z"], np.hypot(d["x"], d["y"])
+    order = np.argsort(z)
+    per = len(z) // layers
+    rmax = [r[order[k * per:(k + 1) * per]].max() for k in range(layers)]
+    return max(rmax[layers // 2 - 1:layers // 2 + 1]) - max(rmax[0], rmax[-1])
+
+
+def test_frictionless_upsetting_force(tmp_path):
+    res = upset(tmp_path, radius=3.0, height=12.0, mu=0.0, stroke=2.6, steps=3500)
+    h, F, A0, h0 = res["h"], res["F"], res["A0"], res["h0"]
+    assert A0 == pytest.approx(49 * L0 ** 2)    # 49 particles per layer
+    flow = (np.log(h0 / h) > 0.03) & (np.log(h0 / h) < 0.2)
+    assert flow.sum() >= 20
+    exact = flow_stress(h0, h) * A0 * h0 / h
+    ratio = F[flow] / exact[flow]
+    assert np.abs(ratio - 1).max() < 0.05, ratio
+    # nearly quasi-static: both dies carry the same force (elastic waves ring at the start)
+    assert np.abs(F[flow] - res["F_low"][flow]).max() < 0.03 * F[flow].max()
+
+
+def test_friction_raises_force_as_slab_estimate_and_barrels(tmp_path):
+    mu = 0.3
+    res = {m: upset(tmp_path / f"mu{m}", radius=6.0, height=6.0, mu=m, stroke=1.2, steps=1500)
+           for m in (0.0, mu)}
+    fr, f0 = res[mu], res[0.0]
+    h, F, A0, h0 = fr["h"], fr["F"], fr["A0"], fr["h0"]
+    flow = (np.log(h0 / h) > 0.05) & (np.log(h0 / h) < 0.18)
+    assert flow.sum() >= 8
+    A = A0 * h0 / h
+    slab = flow_stress(h0, h) * A * (1 + mu * np.sqrt(4 * A / np.pi) / (3 * h))
+    ratio = F[flow] / slab[flow]
+    assert np.abs(ratio - 1).max() < 0.15, ratio
+    # higher than without friction at the same die gap
+    F0 = np.interp(h[flow], f0["h"][::-1], f0["F"][::-1])
+    assert np.all(F[flow] > 1.1 * F0), F[flow] / F0
+    # the friction cylinder barrels, markedly more than the frictionless one
+    b_mu, b_0 = bulge(fr["dump"], fr["layers"]), bulge(f0["dump"], f0["layers"])
+    assert b_mu > 0.5 * L0 and b_mu > 1.5 * b_0, (b_mu, b_0)
