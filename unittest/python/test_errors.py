@@ -20,11 +20,12 @@ pair_style tlsph {pstyle}
 pair_coeff {coeff}
 {state}
 {integ}
+{reset}
 run 0
 """
 GOOD = dict(map="atom_modify map array", newton="", commvel="comm_modify vel yes",
             mass="mass 1 7.7e-6", pstyle="", coeff=f"1 1 {STEEL}",
-            state="fix state all tlsph/state", integ="fix int all tlsph/integrate")
+            state="fix state all tlsph/state", integ="fix int all tlsph/integrate", reset="")
 
 CASES = [
     # (name, changes, words the error line must contain)
@@ -56,6 +57,14 @@ CASES = [
     ("fail_kind", dict(coeff=f"1 1 {STEEL} failure creep 0.5"), ["tlsph", "'creep'"]),
     ("fail_value", dict(coeff=f"1 1 {STEEL} failure stretch 0"), ["tlsph", "failure stretch"]),
     ("heat_beta", dict(coeff=f"1 1 {STEEL} strength j2 0.5 0 heating 2 460"), ["tlsph", "beta"]),
+    ("reset_up", dict(reset="fix r all tlsph/reset up 0"), ["tlsph/reset", "up must be > 0"]),
+    ("reset_len", dict(reset="fix r all tlsph/reset length -1"), ["tlsph/reset", "length"]),
+    ("reset_none", dict(reset="fix r all tlsph/reset scope all"), ["tlsph/reset", "trigger"]),
+    ("reset_both", dict(reset="fix r all tlsph/reset up 0.3 length 0.5"), ["tlsph/reset", "either"]),
+    ("reset_scope", dict(reset="fix r all tlsph/reset up 0.3 scope world"), ["tlsph/reset", "'world'"]),
+    ("reset_nostate", dict(state="", reset="fix r all tlsph/reset up 0.3"), ["tlsph"]),
+    ("compute_kw", dict(reset="compute c all tlsph/strain cumulative"), ["tlsph/strain", "'cumulative'"]),
+    ("compute_both", dict(reset="compute c all tlsph/strain green log"), ["tlsph/strain", "green or log"]),
     ("two_states", dict(state="fix s1 all tlsph/state\nfix s2 all tlsph/state"),
      ["tlsph/state"]),
 ]
