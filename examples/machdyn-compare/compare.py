@@ -10,13 +10,16 @@ two end layers at each end move toward each other at 5 mm/ms each.
 
 Writes into --out: both runs' logs and outputs, compare.json (force-history RMS difference
 relative to the peak force, peak and final forces, max plastic strain, final lateral extent
-at mid-height, wall times) and a PNG plot of reaction force vs. displacement for both.
-The analysis functions are also used by unittest/python/test_machdyn.py.
+at mid-height, wall and loop times, the exact commands), compare.md (the same as a markdown
+table) and a PNG plot of reaction force vs. displacement for both. The plugin runs from a
+copy of build/HOST/tlsphplugin.so taken at the start (OUT/plugin/). The analysis functions
+are also used by unittest/python/test_machdyn.py.
 """
 import argparse
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -90,6 +93,8 @@ def lateral_extent(final, half_slab=1.0):
 
 def rel(a, b):
     """Relative difference of a against the reference b."""
+    if a == b:
+        return 0.0
     return abs(a - b) / abs(b) if b != 0 else float("inf")
 
 
@@ -154,6 +159,34 @@ def plot(hist, png, title=""):
     plt.close(fig)
 
 
+def markdown(res):
+    """The comparison as a markdown table (also written as compare.md)."""
+    d = res["rel_diff"]
+    rows = [("peak reaction force [kN]", "peak_force_kN", d["peak_force"], "{:.4f}"),
+            ("final reaction force [kN]", "final_force_kN", d["final_force"], "{:.4f}"),
+            ("max plastic strain", "max_plastic_strain", d["max_plastic_strain"], "{:.5f}"),
+            ("mean plastic strain", "mean_plastic_strain",
+             rel(res["mean_plastic_strain"]["tlsph"], res["mean_plastic_strain"]["machdyn"]),
+             "{:.5f}"),
+            ("lateral extent at mid-height [mm]", "lateral_extent_mm", d["lateral_extent"],
+             "{:.5f}"),
+            ("bulge (extent - 9 mm) [mm]", "bulge_mm", d["bulge"], "{:.5f}")]
+    out = ["| quantity | plugin | MACHDYN | relative difference |", "|---|---:|---:|---:|"]
+    for label, key, r, f in rows:
+        out.append(f"| {label} | {f.format(res[key]['tlsph'])} | "
+                   f"{f.format(res[key]['machdyn'])} | {r:.1e} |")
+    out.append(f"| force history: RMS difference / peak | | | "
+               f"{res['force_rms_diff_rel_peak']:.1e} |")
+    out.append(f"| force history: max difference / peak | | | "
+               f"{res['force_max_diff_rel_peak']:.1e} |")
+    out.append(f"| largest particle position difference [mm] | | | "
+               f"{d['particle_positions_max_mm']:.1e} |")
+    if "loop_s" in res:
+        out.append(f"| loop time [s] ({res['ranks']} rank) | {res['loop_s']['tlsph']:.2f} | "
+                   f"{res['loop_s']['machdyn']:.2f} | |")
+    return "\n".join(out) + "\n"
+
+
 # ---------------------------------------------------------------- main
 
 def main(argv=None):
@@ -173,10 +206,16 @@ def main(argv=None):
     if a.steps:
         variables["steps"] = a.steps
     runs = {}
+    build = None
     if not a.analyse_only:
+        # run a snapshot of the plugin binary, immune to rebuilds during the runs
+        src = ROOT / "build" / a.host / "tlsphplugin.so"
+        build = out / "plugin"
+        build.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, build / "tlsphplugin.so")
         for c in CODES:
             print(f"running {c} on host {a.host} ({a.np} rank(s)) in {out} ...", flush=True)
-            runs[c] = run_code(c, out, a.host, a.np, variables)
+            runs[c] = run_code(c, out, a.host, a.np, variables, build=build)
     res, hist = analyse(out)
     res["host"] = a.host
     res["ranks"] = a.np
@@ -189,6 +228,7 @@ def main(argv=None):
     plot(hist, png)
     res["plot"] = str(png)
     (out / "compare.json").write_text(json.dumps(res, indent=2) + "\n")
+    (out / "compare.md").write_text(markdown(res))
 
     print(f"\n{'quantity':32s} {'plugin':>12s} {'MACHDYN':>12s} {'rel. diff':>10s}")
     rows = [("peak force [kN]", "peak_force_kN", "peak_force"),

@@ -37,6 +37,7 @@ using Col = FixTLSPHState::Column;
 using BCol = FixTLSPHState::BondColumn;
 
 static constexpr int NBOND = FixTLSPHState::NBOND;
+static constexpr double HG_PLASTIC_STRAIN = 1.0e-3;    // hourglass switches to its viscous form
 
 PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     Pair(lmp), defgrad(nullptr), cauchy(nullptr), hgerror(nullptr), work_plastic(0.0),
@@ -719,7 +720,10 @@ template <int FL> void PairTLSPH::eval()
 
     const double rho_i = mi / (J * vol0);
     const double h = m.skr * l0;
-    const double hgc = 0.25 * m.Hg * m.E * vol0;
+    // hourglass: elastic form (Eq. 18) until the particle flows plastically (eps_p above
+    // 1e-3, the switch MACHDYN uses), then the viscous form
+    const bool hg_plastic = st[i][Col::EPSP] > HG_PLASTIC_STRAIN;
+    const double hgc = 0.25 * m.Hg * vol0 * (hg_plastic ? m.rho0 * m.c0 : m.E);
     double hg_num = 0.0, hg_den = 0.0;
     Vec3 fi = Vec3::Zero();
     for (int p = 0; p < n; p++) {
@@ -739,7 +743,9 @@ template <int FL> void PairTLSPH::eval()
           if ((FL & OUT) && advance) work_viscous += dt * fv.dot(dv);
         }
         if (FL & HG) {
-          const Vec3 fh = hourglass_force(F, dX, dx, r, hgc * b[BCol::B_W]);
+          const Vec3 fh = hg_plastic
+              ? hourglass_viscous_force(Fd, dX, dx, dv, r, hgc * b[BCol::B_W])
+              : hourglass_force(F, dX, dx, r, hgc * b[BCol::B_W]);
           fij += fh;
           // its work by the trapezoid rule: x moved by dt v(n+1/2) while the force went
           // from f(n) to f(n+1); the previous force is kept with the bond

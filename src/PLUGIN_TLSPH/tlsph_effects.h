@@ -36,5 +36,17 @@ inline Vec3 hourglass_force(const Mat3 &Fi, const Vec3 &dX, const Vec3 &dx, doub
   return (-coeff_vvw * proj / (dX.squaredNorm() * r)) * dx;    // Eq. 18
 }
 
+// Hourglass control in plastic flow: once a particle flows plastically, the non-affine
+// part of the bond motion is damped instead of resisted elastically (an elastic penalty
+// of stiffness Hg E would oppose the flow itself). This side's half: the rate of the
+// error of Eq. 17, F-dot_i X_ij - v_ij, projected on the bond, with the coefficient
+// Hg/4 rho0 c0 V_i V_j W / |X_ij| (force per unit velocity).
+inline Vec3 hourglass_viscous_force(const Mat3 &Fdi, const Vec3 &dX, const Vec3 &dx,
+                                    const Vec3 &dv, double r, double coeff_vvw)
+{
+  const double proj = (Fdi * dX - dv).dot(dx) / r;
+  return (-coeff_vvw * proj / (dX.norm() * r)) * dx;
+}
+
 }    // namespace TLSPH
 #endif

@@ -1,0 +1,545 @@
+#!/usr/bin/env python3
+"""Benchmark of the TLSPH plugin against MACHDYN (pair smd/tlsph) in the same LAMMPS binary.
+
+Scene (both codes, same particles, material, support radius, time step and loading): an
+elastic-plastic steel block (paper Table 2 steel), simple-cubic lattice at 1 mm, support
+radius 2.01 mm (32 partners for an interior particle), the two end layers at each end
+driven toward each other at 5 mm/ms, fixed time step 5e-5 ms, neighbor skin 0.5 mm.
+
+  small: 12 x 12 x 24 = 3456 particles, 500 steps, 1 and 2 MPI ranks
+  large: 30 x 30 x 60 = 54000 particles, 100 steps (MACHDYN 20), 1 and 2 ranks
+
+Plugin effect variants (small block, 1 rank, each adds to the previous): elastic only;
++ plasticity (strength j2 0.5 0.002); + viscosity (viscosity 0.6 0); + hourglass
+(hourglass 10). MACHDYN runs with plasticity and q1 = Hg = 0 (matches "+ plasticity") and
+with q1 0.6, Hg 10 (matches "+ hourglass").
+
+Every timing is repeated (default 3, in rounds that interleave all cases, so that a change
+of machine load hits every case alike) and the minimum is kept. The speed figure is
+particle-steps per second from LAMMPS's "Loop time" (the whole time-step loop: pair,
+neighbor, comm, integration, output); the Pair section of the timing breakdown is recorded
+too, and for 1-rank runs the CPU time of the loop (loop time x LAMMPS's "% CPU use"),
+which is less sensitive to other jobs on a shared machine. Memory: LAMMPS's "Per MPI rank
+memory allocation" line; bytes per particle are the marginal memory between the small and
+the large block on 1 rank. Each host's runs use a copy of its plugin binary taken at the
+start (OUT/HOST/plugin/), so a rebuild meanwhile does not mix versions.
+
+  bench.py [--hosts pypi,debian] [--reps 3] [--out build/bench]   measure, write summary.json
+  bench.py --write-doc [--out build/bench]    (re)write doc/performance.md from summary.json
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+MIB = 1024.0 * 1024.0
+
+SMALL = (12, 12, 24)
+LARGE = (30, 30, 60)
+STEPS_SMALL = 500
+STEPS_LARGE = 100
+STEPS_LARGE_MACHDYN = 20
+
+# plugin effect variants, cumulative: (name, pair_coeff tail)
+PLUGIN_EFFECTS = [
+    ("elastic", "strength elastic"),
+    ("+plasticity", "strength j2 0.5 0.002"),
+    ("+viscosity", "strength j2 0.5 0.002 viscosity 0.6 0"),
+    ("+hourglass", "strength j2 0.5 0.002 viscosity 0.6 0 hourglass 10"),
+]
+# MACHDYN settings (q1, Hg) matched to the plugin variants
+MACHDYN_MATCH = {"+plasticity": (0.0, 0.0), "+hourglass": (0.6, 10.0)}
+
+COMMON_TOP = """units           si
+dimension       3
+atom_modify     map array
+comm_modify     vel yes
+neighbor        0.5 bin
+neigh_modify    every 10 delay 0 check yes
+lattice         sc 1.0 origin 0.5 0.5 0.5
+region          box block 0 {nx} 0 {ny} 0 {nz} units box
+create_box      1 box
+create_atoms    1 box
+"""
+LOADING = """region          rtop block INF INF INF INF {ztop} INF units box
+region          rbot block INF INF INF INF INF 2 units box
+group           top region rtop
+group           bot region rbot
+"""
+
+
+def plugin_input(nx, ny, nz, steps, coeff_tail):
+    return (f"# TLSPH plugin benchmark: {nx} x {ny} x {nz} steel block, {steps} steps\n"
+            "boundary        s s s\natom_style      atomic\nnewton          on\n"
+            + COMMON_TOP.format(nx=nx, ny=ny, nz=nz) +
+            "mass            1 7.7e-6\n"
+            "pair_style      tlsph kernel spiky\n"
+            f"pair_coeff      1 1 rho0 7.7e-6 E 210 nu 0.3 skr 2.01 eos log {coeff_tail}\n"
+            "fix             state all tlsph/state\n"
+            + LOADING.format(ztop=nz - 2) +
+            "group           free subtract all top bot\n"
+            "fix             movetop top move linear 0 0 -5.0\n"
+            "fix             movebot bot move linear 0 0 5.0\n"
+            "fix             integrate free tlsph/integrate\n"
+            "timestep        5.0e-5\n"
+            "compute         npart all reduce ave f_state[14]\n"
+            "variable        yielded atom f_state[12]>0\n"
+            "compute         nyield all reduce sum v_yielded\n"
+            f"thermo          {steps}\n"
+            "thermo_style    custom step time c_npart c_nyield\n"
+            f"run             {steps}\n")
+
+
+def machdyn_input(nx, ny, nz, steps, q1, hg):
+    return (f"# MACHDYN benchmark: {nx} x {ny} x {nz} steel block, {steps} steps\n"
+            "boundary        sm sm sm\natom_style      smd\nnewton          off\n"
+            + COMMON_TOP.format(nx=nx, ny=ny, nz=nz) +
+            "group           tlsph type 1\n"
+            "set             group all volume 1.0\n"
+            "set             group all smd/mass/density 7.7e-6\n"
+            "set             group all diameter 2.01\n"
+            "pair_style      smd/tlsph\n"
+            f"pair_coeff      1 1 *COMMON 7.7e-6 210 0.3 {q1} 0 {hg} 1.0 "
+            "*STRENGTH_LINEAR_PLASTIC 0.5 0.002 *EOS_LINEAR *END\n"
+            + LOADING.format(ztop=nz - 2) +
+            "fix             veltop top smd/setvel 0 0 -5.0\n"
+            "fix             velbot bot smd/setvel 0 0 5.0\n"
+            "fix             integrate tlsph smd/integrate_tlsph\n"
+            "timestep        5.0e-5\n"
+            "compute         p all smd/plastic/strain\n"
+            "variable        yielded atom c_p>0\n"
+            "compute         nyield all reduce sum v_yielded\n"
+            f"thermo          {steps}\n"
+            "thermo_style    custom step time c_nyield\n"
+            f"run             {steps}\n")
+
+
+# ---------------------------------------------------------------- running and parsing
+
+def parse_log(text):
+    out = {}
+    m = re.search(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
+    if m:
+        out.update(loop_s=float(m.group(1)), ranks=int(m.group(2)), steps=int(m.group(3)),
+                   atoms=int(m.group(4)))
+    m = re.search(r"(\S+)% CPU use with", text)
+    if m:
+        out["cpu_percent"] = float(m.group(1))
+    m = re.search(r"^Pair\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|", text, re.M)
+    if m:
+        out["pair_s"] = float(m.group(2))    # average over ranks
+    m = re.search(r"Per MPI rank memory allocation \(min/avg/max\) = (\S+) \| (\S+) \| (\S+)",
+                  text)
+    if m:
+        out["mem_mb_per_rank_avg"] = float(m.group(2))
+    m = re.search(r"average # of neighbors/particle in group tlsph = (\S+)", text)
+    if m:
+        out["partners_avg"] = float(m.group(1))
+    m = re.search(r"^LAMMPS \((.*)\)", text, re.M)
+    if m:
+        out["lammps"] = m.group(1)
+    # last thermo row: c_npart (plugin) and c_nyield
+    lines = text.splitlines()
+    heads = [i for i, l in enumerate(lines) if l.split()[:1] == ["Step"]]
+    if heads:
+        head = lines[heads[-1]].split()
+        rows = []
+        for l in lines[heads[-1] + 1:]:
+            p = l.split()
+            if len(p) != len(head):
+                break
+            try:
+                rows.append([float(v) for v in p])
+            except ValueError:
+                break
+        if rows:
+            if "c_npart" in head:
+                out["partners_avg"] = rows[0][head.index("c_npart")]
+            if "c_nyield" in head:
+                out["yielded_at_end"] = int(rows[-1][head.index("c_nyield")])
+    return out
+
+
+class Case:
+    """One benchmark input; timed once per round (rounds interleave all cases of a host, so
+    a change of machine load hits every case alike); the minimum over the rounds is kept."""
+
+    def __init__(self, key, code, host, ranks, text, outdir):
+        self.key, self.code, self.host, self.ranks = key, code, host, ranks
+        self.build = outdir / host / "plugin"
+        self.dir = outdir / host / key.replace(" ", "_")
+        self.dir.mkdir(parents=True, exist_ok=True)
+        (self.dir / "in.lmp").write_text(text)
+        self.cmd = [str(ROOT / "tools" / "lmp"), "--host", host, "-np", str(ranks), "-in",
+                    "in.lmp", "-log", "log.lammps", "-screen", "none"]
+        self.loops, self.pairs, self.walls, self.cpus, self.info = [], [], [], [], {}
+
+    def run_once(self):
+        env = dict(os.environ, OMP_NUM_THREADS="1", TLSPH_BUILD_DIR=str(self.build))
+        t0 = time.perf_counter()
+        p = subprocess.run(self.cmd, cwd=self.dir, env=env, capture_output=True, text=True,
+                           timeout=1200)
+        wall = time.perf_counter() - t0
+        logf = self.dir / "log.lammps"
+        log = logf.read_text() if logf.exists() else ""
+        if p.returncode != 0 or "Loop time" not in log:
+            raise RuntimeError(f"{self.key} on {self.host} failed (rc {p.returncode}):\n"
+                               + (p.stdout + p.stderr + log)[-3000:])
+        self.info = parse_log(log)
+        self.loops.append(self.info["loop_s"])
+        self.pairs.append(self.info.get("pair_s", float("nan")))
+        self.walls.append(wall)
+        self.cpus.append(self.info.get("cpu_percent", float("nan")))
+
+    def result(self):
+        n, steps, info = self.info["atoms"], self.info["steps"], self.info
+        lmin, pmin = min(self.loops), min(self.pairs)
+        # CPU time of the loop per rank (LAMMPS's "% CPU use" x loop time): what the code
+        # itself used, much less sensitive to other jobs taking turns on the cores
+        lcpu = [l * c / 100.0 for l, c in zip(self.loops, self.cpus)]
+        res = {
+            "code": self.code, "host": self.host, "ranks": self.ranks, "particles": n,
+            "steps": steps, "command": f"cd {self.dir} && " + " ".join(self.cmd),
+            "input": str(self.dir / "in.lmp"),
+            "loop_s": self.loops, "pair_s": self.pairs, "wall_s": self.walls,
+            "loop_min_s": lmin, "pair_min_s": pmin,
+            "particle_steps_per_s": n * steps / lmin,
+            "particle_steps_per_s_pair": n * steps / pmin,
+            "us_per_particle_step": 1e6 * lmin / (n * steps),
+            "pair_fraction": pmin / lmin,
+            "cpu_percent": self.cpus, "loop_cpu_s": lcpu, "loop_cpu_min_s": min(lcpu),
+            "cpu_us_per_particle_step": 1e6 * min(lcpu) / (n * steps),
+            "particle_steps_per_cpu_s": n * steps / min(lcpu),
+            "mem_mb_per_rank": info.get("mem_mb_per_rank_avg"),
+            "partners_avg": info.get("partners_avg"),
+            "yielded_at_end": info.get("yielded_at_end"),
+            "lammps": info.get("lammps"),
+        }
+        print(f"  {self.host:6s} {self.key:34s} {self.ranks} rank(s) {n:6d} particles: "
+              f"{res['particle_steps_per_s'] / 1e6:7.3f} M particle-steps/s  (loop "
+              + ", ".join(f"{t:.3f}" for t in self.loops) + " s)", flush=True)
+        return res
+
+
+def bench_host(host, outdir, reps):
+    # every case runs the same snapshot of the plugin binary, immune to rebuilds meanwhile
+    snap = outdir / host / "plugin"
+    snap.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(ROOT / "build" / host / "tlsphplugin.so", snap / "tlsphplugin.so")
+    cases = []
+    nx, ny, nz = SMALL
+    for name, tail in PLUGIN_EFFECTS:
+        cases.append(Case(f"plugin small {name}", "plugin", host, 1,
+                          plugin_input(nx, ny, nz, STEPS_SMALL, tail), outdir))
+    for name, (q1, hg) in MACHDYN_MATCH.items():
+        cases.append(Case(f"machdyn small {name}", "machdyn", host, 1,
+                          machdyn_input(nx, ny, nz, STEPS_SMALL, q1, hg), outdir))
+    full_tail = PLUGIN_EFFECTS[-1][1]
+    q1, hg = MACHDYN_MATCH["+hourglass"]
+    cases.append(Case("plugin small +hourglass 2 ranks", "plugin", host, 2,
+                      plugin_input(nx, ny, nz, STEPS_SMALL, full_tail), outdir))
+    cases.append(Case("machdyn small +hourglass 2 ranks", "machdyn", host, 2,
+                      machdyn_input(nx, ny, nz, STEPS_SMALL, q1, hg), outdir))
+    nx, ny, nz = LARGE
+    for ranks in (1, 2):
+        label = "1 rank" if ranks == 1 else f"{ranks} ranks"
+        cases.append(Case(f"plugin large +hourglass {label}", "plugin", host, ranks,
+                          plugin_input(nx, ny, nz, STEPS_LARGE, full_tail), outdir))
+        cases.append(Case(f"machdyn large +hourglass {label}", "machdyn", host, ranks,
+                          machdyn_input(nx, ny, nz, STEPS_LARGE_MACHDYN, q1, hg), outdir))
+    for r in range(reps):
+        t0 = time.perf_counter()
+        for c in cases:
+            c.run_once()
+        print(f"  {host}: round {r + 1}/{reps} done ({time.perf_counter() - t0:.0f} s)",
+              flush=True)
+    return summarise({c.key: c.result() for c in cases})
+
+
+def summarise(m):
+    ps = lambda k: m[k]["particle_steps_per_s"]
+    pc = lambda k: m[k]["particle_steps_per_cpu_s"]
+    base = m["plugin small elastic"]["us_per_particle_step"]
+    cbase = m["plugin small elastic"]["cpu_us_per_particle_step"]
+    effects, prev, cprev = [], None, None
+    for name, tail in PLUGIN_EFFECTS:
+        r = m[f"plugin small {name}"]
+        us, cus = r["us_per_particle_step"], r["cpu_us_per_particle_step"]
+        effects.append({
+            "variant": name, "pair_coeff": tail, "us_per_particle_step": us,
+            "particle_steps_per_s": r["particle_steps_per_s"],
+            "marginal_us_per_particle_step": None if prev is None else us - prev,
+            "marginal_percent_of_elastic": None if prev is None else 100.0 * (us - prev) / base,
+            "relative_to_elastic": us / base,
+            "cpu_us_per_particle_step": cus,
+            "marginal_cpu_us_per_particle_step": None if cprev is None else cus - cprev,
+            "marginal_cpu_percent_of_elastic":
+                None if cprev is None else 100.0 * (cus - cprev) / cbase,
+        })
+        prev, cprev = us, cus
+
+    def mem_per_particle(code):
+        s, l = m[f"{code} small +hourglass"], m[f"{code} large +hourglass 1 rank"]
+        return (l["mem_mb_per_rank"] - s["mem_mb_per_rank"]) * MIB / \
+            (l["particles"] - s["particles"])
+
+    return {
+        "measurements": m,
+        "plugin_particle_steps_per_s": {
+            "plasticity_q1_0_hg_0": ps("plugin small +plasticity"),
+            "full_q1_0.6_hg_10": ps("plugin small +hourglass")},
+        "machdyn_particle_steps_per_s": {
+            "plasticity_q1_0_hg_0": ps("machdyn small +plasticity"),
+            "full_q1_0.6_hg_10": ps("machdyn small +hourglass")},
+        "ratio_plugin_over_machdyn": {
+            "plasticity_q1_0_hg_0": ps("plugin small +plasticity") / ps("machdyn small +plasticity"),
+            "full_q1_0.6_hg_10": ps("plugin small +hourglass") / ps("machdyn small +hourglass"),
+            "full_2_ranks": ps("plugin small +hourglass 2 ranks") /
+            ps("machdyn small +hourglass 2 ranks"),
+            "full_large_1_rank": ps("plugin large +hourglass 1 rank") /
+            ps("machdyn large +hourglass 1 rank"),
+        },
+        "ratio_plugin_over_machdyn_cpu_time": {
+            "plasticity_q1_0_hg_0": pc("plugin small +plasticity") / pc("machdyn small +plasticity"),
+            "full_q1_0.6_hg_10": pc("plugin small +hourglass") / pc("machdyn small +hourglass"),
+            "full_large_1_rank": pc("plugin large +hourglass 1 rank") /
+            pc("machdyn large +hourglass 1 rank"),
+        },
+        "speedup_2_ranks": {
+            "plugin_small": ps("plugin small +hourglass 2 ranks") / ps("plugin small +hourglass"),
+            "plugin_large": ps("plugin large +hourglass 2 ranks") / ps("plugin large +hourglass 1 rank"),
+            "machdyn_small": ps("machdyn small +hourglass 2 ranks") / ps("machdyn small +hourglass"),
+            "machdyn_large": ps("machdyn large +hourglass 2 ranks") /
+            ps("machdyn large +hourglass 1 rank"),
+        },
+        "bytes_per_particle": {
+            "plugin": mem_per_particle("plugin"),
+            "machdyn": mem_per_particle("machdyn"),
+            "method": "marginal LAMMPS 'Per MPI rank memory allocation' between the 3456- and "
+                      "54000-particle blocks, 1 rank, full settings",
+        },
+        "plugin_effect_costs": effects,
+    }
+
+
+# ---------------------------------------------------------------- reporting
+
+def fmt_table(summary):
+    lines = []
+    for host, h in summary["hosts"].items():
+        lines.append(f"host {host} ({h['lammps']}):")
+        r, s, b = h["ratio_plugin_over_machdyn"], h["speedup_2_ranks"], h["bytes_per_particle"]
+        pp, mp = h["plugin_particle_steps_per_s"], h["machdyn_particle_steps_per_s"]
+        rc, m = h["ratio_plugin_over_machdyn_cpu_time"], h["measurements"]
+        lines.append(f"  {'M particle-steps/s (3456, 1 rank)':34s} {'plugin':>9s} {'MACHDYN':>9s}"
+                     f" {'ratio':>7s} {'ratio(CPU time)':>16s}")
+        for k, label in (("plasticity_q1_0_hg_0", "plasticity, q1 0, Hg 0"),
+                         ("full_q1_0.6_hg_10", "plasticity, q1 0.6, Hg 10")):
+            lines.append(f"  {label:34s} {pp[k] / 1e6:9.3f} {mp[k] / 1e6:9.3f} {r[k]:7.2f}"
+                         f" {rc[k]:16.2f}")
+        lines.append(f"  {'2-rank speedup (3456 / 54000)':40s} "
+                     f"plugin {s['plugin_small']:.2f} / {s['plugin_large']:.2f}, "
+                     f"MACHDYN {s['machdyn_small']:.2f} / {s['machdyn_large']:.2f}")
+        lines.append(f"  {'bytes per particle':40s} plugin {b['plugin']:.0f}, "
+                     f"MACHDYN {b['machdyn']:.0f}")
+        lines.append("  plugin effect costs, us per particle-step (marginal): loop time | CPU time")
+        for e in h["plugin_effect_costs"]:
+            marg = cmarg = ""
+            if e["marginal_us_per_particle_step"] is not None:
+                marg = (f"{e['marginal_us_per_particle_step']:+.4f} "
+                        f"({e['marginal_percent_of_elastic']:+.1f}%)")
+                cmarg = (f"{e['marginal_cpu_us_per_particle_step']:+.4f} "
+                         f"({e['marginal_cpu_percent_of_elastic']:+.1f}%)")
+            lines.append(f"    {e['variant']:14s} {e['us_per_particle_step']:.4f} {marg:18s} | "
+                         f"{e['cpu_us_per_particle_step']:.4f} {cmarg}")
+    return "\n".join(lines)
+
+
+def write_doc(summary, path):
+    L = []
+    L.append("# Performance: TLSPH plugin vs MACHDYN\n")
+    L.append("Generated by `bench/bench.py --write-doc` from `build/bench/summary.json` "
+             f"(measured {summary['date']}); rerun with `make bench` and "
+             "`tools/bench.sh --write-doc`. Do not edit the numbers by hand.\n")
+    L.append(f"Machine: {summary['machine']['cpu']}, {summary['machine']['cores']} cores "
+             f"({summary['machine']['platform']}). Every timing is the minimum of "
+             f"{summary['reps']} repeats (the machine is shared and noisy).\n")
+    L.append("## Scene\n")
+    L.append("Both codes in the same LAMMPS binary, the same particles, material, support radius, "
+             "time step and loading: a steel block (rho0 7.7e-6 kg/mm^3, E 210 GPa, nu 0.3, "
+             "sigma_y 0.5 GPa, H 0.002 GPa), simple-cubic lattice at 1 mm, support radius 2.01 mm "
+             "(32 partners for an interior particle; plugin `pair_style tlsph kernel spiky` "
+             "`skr 2.01`, MACHDYN `set ... diameter 2.01`), the two end layers at each end driven "
+             "toward each other at 5 mm/ms (plugin: `fix move`, MACHDYN: `fix smd/setvel`), fixed "
+             "time step 5e-5 ms, `neighbor 0.5 bin`, `neigh_modify every 10 delay 0 check yes`. "
+             f"Small block {SMALL[0]} x {SMALL[1]} x {SMALL[2]} = "
+             f"{SMALL[0] * SMALL[1] * SMALL[2]} particles, {STEPS_SMALL} steps; large block "
+             f"{LARGE[0]} x {LARGE[1]} x {LARGE[2]} = {LARGE[0] * LARGE[1] * LARGE[2]} "
+             f"particles, {STEPS_LARGE} steps (MACHDYN {STEPS_LARGE_MACHDYN}).\n")
+    L.append("Speed is particle-steps per second = particles x steps / **Loop time** (LAMMPS's "
+             "time of the whole step loop: pair, neighbor, comm, integration, output; setup "
+             "and the partner build are outside it). The Pair share of the loop is listed too. "
+             "Memory is LAMMPS's `Per MPI rank memory allocation` line; bytes per particle are "
+             "the marginal memory between the small and the large block on 1 rank.\n")
+    L.append("On a machine shared with other jobs the wall-clock loop time also counts the time "
+             "other processes had the core. For 1-rank runs the tables therefore also give the "
+             "**CPU time** of the loop (loop time x LAMMPS's `% CPU use`), which counts only "
+             "what the run itself used; the 2-rank speedups can only use the loop time.\n")
+    for host, h in summary["hosts"].items():
+        L.append(f"## Host {host}: LAMMPS {h['lammps']}\n")
+        la = h.get("loadavg_1min_before_after")
+        if la:
+            L.append(f"1-minute load average before / after this host's runs: {la[0]:.2f} / "
+                     f"{la[1]:.2f} (other jobs on the machine; a load near the core count "
+                     "depresses above all the 2-rank numbers).")
+            cores = summary["machine"]["cores"] or 1
+            if max(la) > cores:
+                L.append(f"**The load exceeded the {cores} cores during these runs:** the 2-rank "
+                         "ranks got only part of a core each (see the CPU use of the 2-rank "
+                         "commands below), so the 2-rank speedups are lower bounds, and the "
+                         "effect costs are uncertain by tens of percent (compare the hosts).")
+            L.append("")
+        m = h["measurements"]
+        pp, mp = h["plugin_particle_steps_per_s"], h["machdyn_particle_steps_per_s"]
+        r, s, b = h["ratio_plugin_over_machdyn"], h["speedup_2_ranks"], h["bytes_per_particle"]
+        rc = h["ratio_plugin_over_machdyn_cpu_time"]
+        L.append("| settings | plugin [M particle-steps/s] | MACHDYN [M particle-steps/s] | "
+                 "plugin / MACHDYN | plugin [M per CPU-s] | MACHDYN [M per CPU-s] | "
+                 "plugin / MACHDYN (CPU time) |")
+        L.append("|---|---:|---:|---:|---:|---:|---:|")
+
+        def row(label, kp, km, ratio, rcpu):
+            a, b_ = m[kp], m[km]
+            cpu = "| | | |" if rcpu is None else (
+                f"| {a['particle_steps_per_cpu_s'] / 1e6:.3f} | "
+                f"{b_['particle_steps_per_cpu_s'] / 1e6:.3f} | {rcpu:.2f} |")
+            L.append(f"| {label} | {a['particle_steps_per_s'] / 1e6:.3f} | "
+                     f"{b_['particle_steps_per_s'] / 1e6:.3f} | {ratio:.2f} {cpu}")
+
+        row("3456 particles, 1 rank: plasticity, q1 0, Hg 0", "plugin small +plasticity",
+            "machdyn small +plasticity", r["plasticity_q1_0_hg_0"], rc["plasticity_q1_0_hg_0"])
+        row("3456 particles, 1 rank: plasticity, q1 0.6, Hg 10", "plugin small +hourglass",
+            "machdyn small +hourglass", r["full_q1_0.6_hg_10"], rc["full_q1_0.6_hg_10"])
+        row("3456 particles, 2 ranks: same", "plugin small +hourglass 2 ranks",
+            "machdyn small +hourglass 2 ranks", r["full_2_ranks"], None)
+        row("54000 particles, 1 rank: same", "plugin large +hourglass 1 rank",
+            "machdyn large +hourglass 1 rank", r["full_large_1_rank"], rc["full_large_1_rank"])
+        L.append("")
+        L.append("| 2-rank speedup (q1 0.6, Hg 10) | plugin | MACHDYN |")
+        L.append("|---|---:|---:|")
+        L.append(f"| 3456 particles | {s['plugin_small']:.2f} | {s['machdyn_small']:.2f} |")
+        L.append(f"| 54000 particles | {s['plugin_large']:.2f} | {s['machdyn_large']:.2f} |")
+        L.append("")
+        L.append(f"Bytes per particle (marginal, 1 rank): plugin {b['plugin']:.0f}, "
+                 f"MACHDYN {b['machdyn']:.0f}. Average partners per particle in the small "
+                 f"block: plugin {m['plugin small +hourglass']['partners_avg']:.2f}, "
+                 f"MACHDYN {m['machdyn small +hourglass']['partners_avg']:.2f}. Pair share of "
+                 f"the loop: plugin {100 * m['plugin small +hourglass']['pair_fraction']:.0f}%, "
+                 f"MACHDYN {100 * m['machdyn small +hourglass']['pair_fraction']:.0f}%. "
+                 f"Particles with plastic strain at the end of the 3456-particle runs "
+                 f"(q1 0.6, Hg 10): plugin {m['plugin small +hourglass']['yielded_at_end']}, "
+                 f"MACHDYN {m['machdyn small +hourglass']['yielded_at_end']}; the "
+                 f"{LARGE[0] * LARGE[1] * LARGE[2]}-particle runs are too short to yield "
+                 f"({m['plugin large +hourglass 1 rank']['yielded_at_end']} and "
+                 f"{m['machdyn large +hourglass 1 rank']['yielded_at_end']}).\n")
+        L.append("Plugin effect costs (3456 particles, 1 rank, each row adds to the previous):\n")
+        L.append("| variant | pair_coeff tail | loop: us per particle-step | marginal [us] | "
+                 "marginal [% of elastic] | CPU: us per particle-step | marginal [us] | "
+                 "marginal [% of elastic] |")
+        L.append("|---|---|---:|---:|---:|---:|---:|---:|")
+        for e in h["plugin_effect_costs"]:
+            def fm(v, f):
+                return "" if v is None else f.format(v)
+            L.append(f"| {e['variant']} | `{e['pair_coeff']}` | "
+                     f"{e['us_per_particle_step']:.4f} | "
+                     f"{fm(e['marginal_us_per_particle_step'], '{:+.4f}')} | "
+                     f"{fm(e['marginal_percent_of_elastic'], '{:+.1f}')} | "
+                     f"{e['cpu_us_per_particle_step']:.4f} | "
+                     f"{fm(e['marginal_cpu_us_per_particle_step'], '{:+.4f}')} | "
+                     f"{fm(e['marginal_cpu_percent_of_elastic'], '{:+.1f}')} |")
+        L.append("")
+        L.append("Commands (`$REPO` is the repository root; each case runs in its own "
+                 "directory under `build/bench/`, its input is `in.lmp` there, written by "
+                 "bench.py):\n")
+        L.append("```")
+        for k, v in m.items():
+            L.append(f"# {k}: loop time min {v['loop_min_s']:.3f} s of "
+                     + ", ".join(f"{t:.3f}" for t in v["loop_s"]) + "; CPU use "
+                     + ", ".join(f"{c:.0f}%" for c in v["cpu_percent"]))
+            L.append(v["command"].replace(str(ROOT), "$REPO"))
+        L.append("```\n")
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text("\n".join(L))
+
+
+def machine():
+    cpu = platform.processor() or ""
+    try:
+        for l in Path("/proc/cpuinfo").read_text().splitlines():
+            if l.startswith("model name"):
+                cpu = l.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "platform": platform.platform()}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--hosts", default=None,
+                    help="comma-separated hosts (default: every host with a plugin build)")
+    ap.add_argument("--reps", type=int, default=3, help="repeats per timing (minimum kept)")
+    ap.add_argument("--out", default=str(ROOT / "build" / "bench"))
+    ap.add_argument("--write-doc", action="store_true",
+                    help="write doc/performance.md from OUT/summary.json (runs nothing "
+                         "unless --run is given too)")
+    ap.add_argument("--run", action="store_true", help="with --write-doc: measure first")
+    ap.add_argument("--doc", default=str(ROOT / "doc" / "performance.md"))
+    a = ap.parse_args(argv)
+    out = Path(a.out).resolve()
+    summary_path = out / "summary.json"
+
+    if not a.write_doc or a.run:
+        if a.hosts:
+            hosts = a.hosts.split(",")
+        else:
+            hosts = [h for h in ("pypi", "debian")
+                     if (ROOT / "build" / h / "tlsphplugin.so").exists()] or ["pypi"]
+        if a.reps < 1:
+            ap.error("--reps must be >= 1")
+        summary = {"date": datetime.datetime.now().isoformat(timespec="seconds"),
+                   "machine": machine(), "reps": a.reps,
+                   "timing": "particle-steps/s from the minimum LAMMPS Loop time over the "
+                             "repeats; Pair section time (average over ranks) recorded as "
+                             "pair_s / particle_steps_per_s_pair",
+                   "hosts": {}}
+        t0 = time.perf_counter()
+        for h in hosts:
+            print(f"benchmarking host {h} ({a.reps} repeats per timing) ...", flush=True)
+            load = os.getloadavg()
+            hs = bench_host(h, out, a.reps)
+            hs["loadavg_1min_before_after"] = [load[0], os.getloadavg()[0]]
+            hs["lammps"] = next(v["lammps"] for v in hs["measurements"].values())
+            summary["hosts"][h] = hs
+        summary["total_wall_s"] = time.perf_counter() - t0
+        out.mkdir(parents=True, exist_ok=True)
+        summary_path.write_text(json.dumps(summary, indent=2) + "\n")
+        print(f"\n{fmt_table(summary)}\n\nwrote {summary_path} "
+              f"({summary['total_wall_s']:.0f} s)")
+    if a.write_doc:
+        summary = json.loads(summary_path.read_text())
+        write_doc(summary, a.doc)
+        print(f"wrote {a.doc} from {summary_path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
