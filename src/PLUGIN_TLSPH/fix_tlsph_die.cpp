@@ -24,6 +24,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_tlsph_state.h"
+#include "tlsph_contact.h"
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
@@ -41,6 +42,8 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using TLSPH::Vec3;
+using TLSPH::hertz_force;
+using TLSPH::hertz_stiffness;
 
 static constexpr int RESTART_VERSION = 1;
 static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
@@ -420,16 +423,13 @@ void FixTLSPHDie::contact(int i)
   }
   const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
   const Vec3 vrel = Vec3(atom->v[i][0], atom->v[i][1], atom->v[i][2]) - vel;
-  const double c_hertz = 16.0 / 15.0 * Ec * std::sqrt(R);
   const bool tally = !update->setupflag;
   Vec3 Fn = Vec3::Zero();
   double kn_sum = 0.0;
   for (const Contact &c : accepted) {
     const double delta = R - c.dist;
-    const double f_el = c_hertz * delta * std::sqrt(delta);          // 16/15 E_c sqrt(R) delta^1.5
-    const double kn = 1.6 * Ec * std::sqrt(R * delta);               // d f_el / d delta
-    const double f_d = -2.0 * damping * std::sqrt(m * kn) * vrel.dot(c.n);
-    const double f = std::max(f_el + f_d, 0.0);
+    const double kn = hertz_stiffness(Ec, R, delta);
+    const double f = hertz_force(Ec, R, delta, damping, m, vrel.dot(c.n));
     Fn += f * c.n;
     kn_sum += kn;
     if (tally) face_fn[c.face] += f;

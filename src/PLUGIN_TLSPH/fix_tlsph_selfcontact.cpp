@@ -14,6 +14,8 @@
 
 #include "fix_tlsph_selfcontact.h"
 
+#include "tlsph_contact.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -196,11 +198,9 @@ void FixTLSPHSelfContact::post_force(int /*vflag*/)
       const double Rs = rad[i] * rad[j] / (rad[i] + rad[j]);
       const double mj = rmass ? rmass[j] : mass[type[j]];
       const double ms = mi * mj / (mi + mj);
-      const double k = 1.6 * Ec * std::sqrt(Rs * delta);
       const double vn = ((v[i][0] - v[j][0]) * d[0] + (v[i][1] - v[j][1]) * d[1] +
                          (v[i][2] - v[j][2]) * d[2]) / r;
-      const double fn = std::max(16.0 / 15.0 * Ec * std::sqrt(Rs) * delta * std::sqrt(delta) -
-                                     2.0 * damping * std::sqrt(ms * k) * vn, 0.0);
+      const double fn = TLSPH::hertz_force(Ec, Rs, delta, damping, ms, vn);
       for (int a = 0; a < 3; a++) {
         f[i][a] += fn * d[a] / r;
         pa[FX + a] += fn * d[a] / r;
