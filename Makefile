@@ -5,7 +5,7 @@ export TLSPH_CACHE
 HOSTS_ENV := $(TLSPH_CACHE)/hosts.env
 CTEST_FLAGS ?= --output-on-failure
 
-.PHONY: all hosts build build-pypi build-debian test test-pypi test-debian demo bench clean
+.PHONY: all hosts build build-pypi build-debian test test-pypi test-debian demo bench sanitize stability clean
 
 all: build
 
@@ -36,6 +36,19 @@ demo: build-pypi
 
 bench: build
 	tools/bench.sh
+
+# ASan + UBSan build (build/sanitize-pypi): GoogleTest, fuzz.stl and a 200-step forging-like
+# prefix on 1 and 2 ranks, clean or failing (doc/stability.md); SANITIZE_HOST=debian for the other
+SANITIZE_HOST ?= pypi
+sanitize: $(HOSTS_ENV)
+	tools/sanitize.sh $(SANITIZE_HOST)
+
+# the stability suite in full (long) mode on 1 and 2 ranks; numbers in build/stability/summary.json
+stability: build-pypi
+	@rc=0; TLSPH_STABILITY_FULL=1 TLSPH_HOST=pypi TLSPH_BUILD_DIR=$(CURDIR)/build/pypi \
+	  $(TLSPH_CACHE)/venv-pypi/bin/python -m pytest -q -rxX unittest/python/test_stability.py \
+	  unittest/python/test_bad_input.py unittest/python/test_kill_restart.py || rc=1; \
+	$(TLSPH_CACHE)/venv-pypi/bin/python tools/stability_doc.py; exit $$rc
 
 clean:
 	rm -rf build

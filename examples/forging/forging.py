@@ -1,0 +1,222 @@
+"""Shared tools of the forging examples (examples/forging/<case>/).
+
+Dies are built as solids with the manifold3d CSG kernel (extrusions, revolutions,
+booleans, level sets) and written as binary STL with trimesh; a die's *working surface*
+(the faces the billet can touch) is cut out of the solid by a face filter, so die-fill
+fractions count only the cavity. Nothing is tessellated by hand.
+
+Also here: the inside test of a particle against a closed cavity (generalised winding
+number), readers for the LAMMPS dump, the force-stroke CSV and the VTP die maps, and the
+post-processing that writes the plot and summary.json. Used by run_case.py, render.py
+and unittest/python/test_forging.py.
+"""
+import json
+import math
+import re
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import manifold3d as mf
+import numpy as np
+import trimesh
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+
+# Paper Table 2 (material) and Table 4 (method) by case; l0 is the `paper` resolution.
+STEEL_20C = dict(E=210.0, sigma_y=0.5, rho0=7.7e-6, nu=0.3, H=0.002)
+STEEL_1000C = dict(E=9.0, sigma_y=0.023, rho0=7.7e-6, nu=0.3, H=0.002)
+TABLE4 = {
+    "yoke":     dict(q1=0.6, l0=0.3, Hg=10, skr=2.01, up=0.3, Ec=80.0, Hp=1.0),
+    "pipe":     dict(q1=0.6, l0=0.2, Hg=10, skr=2.01, up=0.5, Ec=80.0, Hp=1.0),
+    "fourarm":  dict(q1=1.0, l0=0.3, Hg=10, skr=2.01, up=0.4, Ec=80.0, Hp=0.8),
+    "crank":    dict(q1=0.6, l0=0.4, Hg=10, skr=2.01, up=None, Ec=80.0, Hp=1.0),
+}
+
+
+# ----------------------------------------------------------------------------- meshes
+def to_trimesh(solid):
+    """A manifold3d.Manifold as a trimesh.Trimesh (vertices merged, outward normals)."""
+    m = solid.to_mesh()
+    return trimesh.Trimesh(np.asarray(m.vert_properties)[:, :3].astype(float),
+                           np.asarray(m.tri_verts), process=True)
+
+
+def revolve(profile_rz, segments=96):
+    """Solid of revolution about z of a closed (r, z) profile (r >= 0)."""
+    return mf.Manifold.revolve(mf.CrossSection([np.asarray(profile_rz, float)]),
+                               circular_segments=segments)
+
+
+def rounded_rect(lx, ly, r, segments=48):
+    """Rectangle lx x ly centred at the origin with corner radius r (a CrossSection)."""
+    core = mf.CrossSection.square((lx - 2 * r, ly - 2 * r), center=True)
+    return core.offset(r, mf.JoinType.Round, circular_segments=segments)
+
+
+def working_surface(solid, keep):
+    """Faces of a solid (Manifold or Trimesh) for which keep(centroids, normals) is True,
+    as an open trimesh surface: the part of a die that meets the billet."""
+    tm = to_trimesh(solid) if isinstance(solid, mf.Manifold) else solid
+    mask = np.asarray(keep(tm.triangles_center, tm.face_normals), bool)
+    out = tm.submesh([np.nonzero(mask)[0]], append=True, repair=False)
+    return out
+
+
+def save_stl(mesh, path):
+    """Binary STL (the format fix tlsph/die reads fastest)."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    mesh.export(str(path), file_type="stl")
+    return Path(path)
+
+
+def winding_number(mesh, points, chunk=4096):
+    """Generalised winding number of a closed, outward-oriented triangle mesh at points:
+    ~1 inside, ~0 outside (solid angles summed with van Oosterom-Strackee)."""
+    tri = np.asarray(mesh.triangles)                      # (m, 3, 3)
+    points = np.atleast_2d(np.asarray(points, float))
+    w = np.empty(len(points))
+    step = max(1, int(chunk * 2000 / max(len(tri), 1)))
+    for s in range(0, len(points), step):
+        p = points[s:s + step, None, None, :]
+        a, b, c = (tri[None, :, k, :] - p[:, :, 0, :] for k in range(3))
+        la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
+        det = np.einsum("...i,...i", a, np.cross(b, c))
+        den = (la * lb * lc + np.einsum("...i,...i", a, b) * lc
+               + np.einsum("...i,...i", b, c) * la + np.einsum("...i,...i", c, a) * lb)
+        w[s:s + step] = np.arctan2(det, den).sum(axis=1) / (2 * np.pi)
+    return w
+
+
+def inside(mesh, points):
+    return winding_number(mesh, points) > 0.5
+
+
+# ------------------------------------------------------- 2d distance fields (plan views)
+# For parts forged normal to their thickness (yoke, crank): the part is the level set
+# half_thickness(x, y) - |z| >= 0, meshed by manifold3d's Manifold.level_set.
+def box(x, y, cx, cy, hx, hy, r=0.0):
+    """Signed distance (positive inside) to a rectangle centred at (cx, cy) with half
+    sides hx, hy and corner radius r."""
+    dx = abs(x - cx) - (hx - r)
+    dy = abs(y - cy) - (hy - r)
+    out = math.hypot(max(dx, 0.0), max(dy, 0.0))
+    return r - (out + min(max(dx, dy), 0.0))
+
+
+def circle(x, y, cx, cy, r):
+    """Signed distance (positive inside) to a circle."""
+    return r - math.hypot(x - cx, y - cy)
+
+
+def smax(a, b, k):
+    """Smooth maximum (a fillet of radius ~k where two features meet)."""
+    h = max(k - abs(a - b), 0.0) / k
+    return max(a, b) + 0.25 * h * h * k
+
+
+def smin(a, b, k):
+    return -smax(-a, -b, k)
+
+
+def plate_part(half_thickness, bounds, edge=0.5):
+    """Solid of a part forged normal to its thickness: |z| <= half_thickness(x, y)."""
+    return mf.Manifold.level_set(lambda x, y, z: half_thickness(x, y) - abs(z), bounds, edge)
+
+
+def plate_dies(part, land, depth, shifts):
+    """Upper and lower dies of a part with its parting plane at z = 0: a die block of half
+    extent land = (lx, ly) and the given depth minus the part, keeping the cavity and the
+    flash lands (not the block's back and sides). shifts = {'lower': dz, 'upper': dz}
+    places each die (the lands are shifts['upper'] - shifts['lower'] apart)."""
+    lx, ly = land
+    dies = {}
+    for name, z0 in (("lower", -depth), ("upper", 0.0)):
+        block = mf.Manifold.cube((2 * lx, 2 * ly, depth)).translate((-lx, -ly, z0))
+        back = z0 + depth if name == "upper" else z0
+        surf = working_surface(
+            block - part, lambda c, n, back=back: (np.abs(c[:, 2] - back) > 1e-6)
+            & (np.abs(c[:, 0]) < lx - 1e-6) & (np.abs(c[:, 1]) < ly - 1e-6))
+        surf.apply_translation((0, 0, shifts[name]))
+        dies[name] = surf
+    return dies
+
+
+
+# ----------------------------------------------------------------------------- readers
+def read_dump_frames(path):
+    """All snapshots of a LAMMPS text dump: list of (step, dict column -> array)."""
+    frames, lines = [], Path(path).read_text().splitlines()
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("ITEM: TIMESTEP"):
+            step = int(lines[i + 1])
+            n = int(lines[i + 3])
+            j = i + 4
+            while not lines[j].startswith("ITEM: ATOMS"):
+                j += 1
+            cols = lines[j].split()[2:]
+            data = np.array([l.split() for l in lines[j + 1:j + 1 + n]], float).reshape(n, len(cols))
+            order = np.argsort(data[:, cols.index("id")])
+            frames.append((step, {c: data[order, k] for k, c in enumerate(cols)}))
+            i = j + 1 + n
+        else:
+            i += 1
+    return frames
+
+
+def read_csv(path):
+    """force_stroke.csv as dict column -> array."""
+    lines = [l for l in Path(path).read_text().splitlines() if l.strip()]
+    head = lines[0].lstrip("#").strip().split(",")
+    data = np.array([[float(v) for v in l.split(",")] for l in lines[1:]], float)
+    data = data.reshape(-1, len(head))
+    return {h.strip(): data[:, k] for k, h in enumerate(head)}
+
+
+def read_vtp(path):
+    """A die map written by fix tlsph/die: points (n, 3), triangles (m, 3), cell data."""
+    piece = next(ET.parse(path).getroot().iter("Piece"))
+
+    def arrays(tag):
+        el = piece.find(tag)
+        return {} if el is None else {da.get("Name"): np.array(da.text.split(), float)
+                                      for da in el.iter("DataArray")}
+
+    pts = arrays("Points")["Points"].reshape(-1, 3)
+    tris = arrays("Polys")["connectivity"].astype(int).reshape(-1, 3)
+    return pts, tris, arrays("CellData")
+
+
+def last_vtp(outdir, prefix):
+    files = sorted(Path(outdir).glob(f"{prefix}.*.vtp"),
+                   key=lambda p: int(re.findall(r"\.(\d+)\.vtp$", p.name)[0]))
+    return files[-1] if files else None
+
+
+def vtp_fill(path, cavity=None, l0=None):
+    """Filled area / area over the die faces (or the faces where cavity(centroids) holds).
+
+    A face is filled when the die map marks it touched, or, with l0 given, when a touched
+    face lies within about half a particle spacing (l0/2 cells, 27 neighbours): a particle
+    touches only the nearest face of a surface meshed finer than the particles, yet covers
+    about l0 x l0 of it."""
+    pts, tris, cells = read_vtp(path)
+    t = pts[tris]
+    cen = t.mean(axis=1)
+    area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+    sel = np.ones(len(tris), bool) if cavity is None else np.asarray(cavity(cen), bool)
+    filled = cells.get("Contact", np.zeros(len(tris))) > 0.5
+    if l0 is not None and filled.any():
+        cell = np.floor(cen / (0.5 * l0)).astype(np.int64)
+        key = lambda c: (c[:, 0] * 1_000_003 + c[:, 1]) * 1_000_033 + c[:, 2]   # noqa: E731
+        touched = np.unique(key(cell[filled]))
+        near = np.zeros(len(tris), bool)
+        for off in np.array(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1])).reshape(3, -1).T:
+            near |= np.isin(key(cell + off), touched)
+        filled |= near
+    return float((area * (filled & sel)).sum() / max((area * sel).sum(), 1e-300))
+
+
+def write_json(path, obj):
+    Path(path).write_text(json.dumps(obj, indent=2, sort_keys=False) + "\n")

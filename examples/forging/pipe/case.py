@@ -1,0 +1,85 @@
+"""Seamless pipe by reverse (backward) extrusion, paper section 2.2.2 and Fig. 12.
+
+A cylindrical steel billet sits in a cup-shaped container (the outer of the two concentric
+die cylinders, open at the top). The punch (the inner cylinder, with a 1 mm nose radius)
+moves down the common axis; the material under it is pushed outward and flows back up
+through the annulus between punch and container, forming a cup (a pipe with a bottom).
+
+Dimensions (mm):
+  container inner diameter 20, cavity depth 25 (the part's outer height)
+  punch diameter 14, nose radius 1          -> pipe wall 3 mm, outer/inner diameter 20/14
+  billet diameter 20 (minus a 0.05 mm clearance), height 15   (volume 4712 mm^3)
+  stroke 11 mm                              -> bottom thickness 4 mm
+The part (the cup of height 25 with a 4 mm bottom) holds 4621 mm^3: the billet is 2 %
+larger, and what rises above the container rim at the end is counted as flash.
+"""
+import numpy as np
+
+import forging as fg
+
+NAME = "pipe"
+TITLE = "Seamless pipe by reverse extrusion"
+MATERIAL = fg.STEEL_20C
+PARAMS = fg.TABLE4["pipe"]
+# quick: 19 particle layers over the billet height (15.2 mm), 3.75 across the pipe wall
+RES = {"quick": 0.8, "paper": PARAMS["l0"], "test": 1.0}
+
+RC, HC = 10.0, 25.0          # container inner radius, cavity depth
+RP, RNOSE = 7.0, 1.0         # punch radius, nose radius
+HB = 15.0                    # billet height
+STROKE = 11.0                # punch travel
+WALL, LP = 5.0, 40.0         # container wall/bottom thickness, punch length
+GAP = 0.05                   # clearance of the billet in the container
+SPEED = 20.0                 # punch speed (m/s), see README (quasi-static check)
+PRESS = "punch"              # the die whose reaction is the press force
+DIES = {"container": "fixed", "punch": "press"}
+FILL_DIES = ["container"]    # dies whose cavity surface must fill
+AXIS = 2                     # press axis (z); force and stroke are along it
+SECTION = dict(normal=(0, 1, 0), distance=0.0)   # render: the x-z mid-plane
+VIEW = dict(dir=(0, 1, 0), up=(0, 0, 1))
+
+
+def vars_for(l0):
+    """Index variables passed to the LAMMPS input (lattice-aligned billet)."""
+    layers = int(round(HB / l0))
+    return dict(l0=l0, RC=RC, HB=layers * l0, RB=RC - 0.5 * l0 - GAP, stroke=STROKE,
+                vmax=SPEED, gap=GAP)
+
+
+def make_dies(outdir, l0):
+    """Write container.stl (inner wall + bottom) and punch.stl (nose, fillet and shank),
+    placed where the run starts: container bottom at z = 0, punch nose touching the
+    billet top. Returns {die: trimesh} of the working surfaces."""
+    hb = vars_for(l0)["HB"]
+    cup = (fg.mf.Manifold.cylinder(HC + WALL, RC + WALL, circular_segments=128)
+           .translate((0, 0, -WALL))
+           - fg.mf.Manifold.cylinder(HC + 1.0, RC, circular_segments=128))
+    container = fg.working_surface(
+        cup, lambda c, n: (np.hypot(c[:, 0], c[:, 1]) < RC + 1e-6) & (c[:, 2] > -1e-6)
+        & (c[:, 2] < HC - 1e-6))
+    # punch: revolve the (r, z) profile with a quarter-circle nose
+    a = np.linspace(0, np.pi / 2, 9)
+    nose = np.c_[RP - RNOSE + RNOSE * np.sin(a), RNOSE - RNOSE * np.cos(a)]
+    profile = np.vstack([[0, 0], nose, [RP, LP], [0, LP]])
+    punch = fg.revolve(profile, segments=96).translate((0, 0, hb + 2 * GAP))
+    punch = fg.to_trimesh(punch)
+    # split the long wall strips of the cylinder into <= 2 mm facets: the die map (and so
+    # the die-fill fraction) has the resolution of the mesh
+    v, f = fg.trimesh.remesh.subdivide_to_size(container.vertices, container.faces, 2.0)
+    container = fg.trimesh.Trimesh(v, f)
+    fg.save_stl(container, outdir / "container.stl")
+    fg.save_stl(punch, outdir / "punch.stl")
+    return {"container": container, "punch": punch}
+
+
+def flash_fraction(pos, l0):
+    """Particles outside the container cavity (above its rim) at the end: the flash.
+    Inside test: winding number of the closed cavity cylinder."""
+    cavity = fg.to_trimesh(fg.mf.Manifold.cylinder(HC, RC + 0.5 * l0, circular_segments=64)
+                           .translate((0, 0, -0.5 * l0)))
+    return 1.0 - float(fg.inside(cavity, pos).mean())
+
+
+def cavity_faces(die, centroids):
+    """Faces of a die's map that belong to the cavity (for the fill fraction)."""
+    return np.ones(len(centroids), bool)

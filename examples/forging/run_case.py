@@ -1,0 +1,200 @@
+#!/usr/bin/env python3
+"""Run one forging case end to end: dies -> LAMMPS -> force-stroke CSV, plot, summary.
+
+  run_case.py CASE [--res quick|paper|test] [--host pypi|debian] [-np N] [--out DIR]
+              [--stop PCT] [--nframes N] [--post-only]
+  run_case.py --write-doc        # regenerate the numbers table of doc/forging.md
+
+CASE is a folder of examples/forging (pipe, yoke, fourarm, crank) holding case.py (die
+geometry, dimensions, parameters) and in.CASE (the LAMMPS input). Output, by default in
+build/forging/CASE-RES/: the die STLs, CASE.dump (OVITO), DIE.STEP.vtp (die maps),
+force_stroke.csv, force_stroke.png, summary.json, log.lammps.
+Use the venv Python of the pypi host (it has trimesh, manifold3d, matplotlib, ovito).
+"""
+import argparse
+import importlib.util
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import forging as fg  # noqa: E402
+
+ROOT = fg.ROOT
+CASES = ["pipe", "yoke", "fourarm", "crank"]
+
+
+def load_case(name):
+    spec = importlib.util.spec_from_file_location(f"case_{name}", HERE / name / "case.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def lammps_command(case, l0, out, host, nranks, stop, nframes):
+    cmd = [str(ROOT / "tools" / "lmp"), "--host", host, "-np", str(nranks),
+           "-in", str(HERE / case.NAME / f"in.{case.NAME}"), "-log", str(out / "log.lammps"),
+           "-var", "out", str(out), "-var", "fdir", str(HERE), "-var", "stop", str(stop),
+           "-var", "nframes", str(nframes)]
+    for k, v in case.vars_for(l0).items():
+        cmd += ["-var", k, f"{v:.10g}" if isinstance(v, float) else str(v)]
+    return cmd
+
+
+def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False):
+    l0 = case.RES[res]
+    out.mkdir(parents=True, exist_ok=True)
+    for old in list(out.glob("*.vtp")) + list(out.glob("*.dump")) + [out / "force_stroke.csv"]:
+        old.unlink(missing_ok=True)
+    t0 = time.time()
+    case.make_dies(out, l0)
+    t_dies = time.time() - t0
+    cmd = lammps_command(case, l0, out, host, nranks, stop, nframes)
+    t0 = time.time()
+    with subprocess.Popen(cmd, cwd=out, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, bufsize=1) as p:
+        tail = []
+        for line in p.stdout:
+            tail = (tail + [line])[-60:]
+            if not quiet and (line.startswith(("Step", "ERROR", "WARNING", "FORGING"))
+                              or line[:12].strip().isdigit()):
+                print(line, end="", flush=True)
+        rc = p.wait()
+    wall = time.time() - t0
+    if rc != 0:
+        sys.stderr.write("".join(tail))
+        raise SystemExit(f"LAMMPS failed (rc {rc}) for {case.NAME} {res}; log in {out}/log.lammps")
+    info = dict(case=case.NAME, res=res, l0=l0, host=host, mpi_ranks=nranks, stop_pct=stop,
+                wall_time_s=round(wall, 2), die_generation_s=round(t_dies, 2),
+                command=" ".join(shlex.quote(c) for c in cmd))
+    (out / "run.json").write_text(json.dumps(info, indent=2) + "\n")
+    return info
+
+
+def log_facts(out):
+    """Particles, steps, loop time and the CPU-use line from log.lammps."""
+    facts = dict(particles=None, steps=0, loop_time_s=0.0)
+    for line in (out / "log.lammps").read_text().splitlines():
+        if line.startswith("Created") and line.rstrip().endswith("atoms"):
+            facts["particles"] = int(line.split()[1])
+        if line.startswith("Loop time of"):
+            w = line.split()
+            facts["loop_time_s"] += float(w[3])
+            facts["steps"] += int(w[8])
+    facts["loop_time_s"] = round(facts["loop_time_s"], 2)
+    return facts
+
+
+def plot(case, d, out, res):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for label, col in getattr(case, "PLOT", {"press (punch) force": "force_kN"}).items():
+        ax.plot(d["stroke_mm"], d[col], lw=1.4, label=label)
+    ax.set_xlabel(getattr(case, "XLABEL", "punch displacement (mm)"))
+    ax.set_ylabel("force (kN)")
+    ax.set_title(f"{case.TITLE}: force vs displacement ({res}, l0 {case.RES[res]} mm)",
+                 fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "force_stroke.png", dpi=120)
+    plt.close(fig)
+
+
+def postprocess(case, out, res):
+    info = json.loads((out / "run.json").read_text())
+    l0 = case.RES[res]
+    d = fg.read_csv(out / "force_stroke.csv")
+    plot(case, d, out, res)
+    frames = fg.read_dump_frames(out / f"{case.NAME}.dump")
+    step, last = frames[-1]
+    pos = np.c_[last["x"], last["y"], last["z"]]
+    n = len(pos)
+    flash = case.flash_fraction(pos, l0)
+    fill = {}
+    for die in case.FILL_DIES:
+        f = fg.last_vtp(out, die)
+        fill[die] = fg.vtp_fill(f, lambda c, die=die: case.cavity_faces(die, c), l0) if f else None
+    pct = 100 * d["stroke_mm"] / case.vars_for(l0)["stroke"]
+    late = pct >= 5
+    keie = d["ke_ie"][late] if late.any() else d["ke_ie"]
+    facts = log_facts(out)
+    done = {}
+    for line in (out / "log.lammps").read_text().splitlines():
+        if line.startswith("FORGING DONE"):
+            w = line.split()
+            done = dict(step=int(w[5]), stroke=float(w[7]), pct=float(w[13]))
+    finite = all(np.isfinite(last[c]).all() for c in last)
+    summary = dict(
+        case=case.NAME, title=case.TITLE, res=res, l0_mm=l0,
+        particles=n, particles_created=facts["particles"], lost_particles=(facts["particles"] or n) - n,
+        billet_volume_mm3=round(n * l0 ** 3, 1),
+        steps=done.get("step", int(d["step"][-1])), frames=len(frames),
+        stroke_mm=done.get("stroke", float(d["stroke_mm"][-1])),
+        stroke_pct=done.get("pct", float(pct[-1])),
+        peak_force_kN=float(np.max(np.abs(d["force_kN"]))),
+        final_force_kN=float(d["force_kN"][-1]),
+        resets=int(d["resets"][-1]),
+        fold_events=int(d["fold_events"][-1]) if "fold_events" in d else None,
+        die_fill={k: (round(v, 4) if v is not None else None) for k, v in fill.items()},
+        die_fill_fraction=(round(float(np.mean([v for v in fill.values() if v is not None])), 4)
+                           if fill else None),
+        flash_fraction=round(flash, 4),
+        max_plastic_strain=float(np.max(last["plastic_strain"])),
+        max_abs_detF_minus_1=float(np.max(np.abs(last["detF"] - 1))),
+        ke_ie_max_after_5pct=float(np.max(keie)), ke_ie_final=float(d["ke_ie"][-1]),
+        kinetic_J_final=float(d["kinetic_J"][-1]), internal_J_final=float(d["internal_J"][-1]),
+        finite=bool(finite),
+        wall_time_s=info["wall_time_s"], loop_time_s=facts["loop_time_s"],
+        die_generation_s=info["die_generation_s"],
+        host=info["host"], mpi_ranks=info["mpi_ranks"], command=info["command"],
+        outputs=sorted(p.name for p in out.iterdir() if p.is_file() and not p.name.endswith(".vtp"))
+        + [f"{len(list(out.glob('*.vtp')))} die maps *.STEP.vtp"],
+    )
+    fg.write_json(out / "summary.json", summary)
+    return summary
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("case", nargs="?", choices=CASES)
+    ap.add_argument("--res", default="quick", choices=["quick", "paper", "test"])
+    ap.add_argument("--host", default=os.environ.get("TLSPH_HOST", "pypi"), choices=["pypi", "debian"])
+    ap.add_argument("-np", type=int, default=2, dest="nranks")
+    ap.add_argument("--out", type=Path)
+    ap.add_argument("--stop", type=float, default=100.0, help="stop at this percent of the stroke")
+    ap.add_argument("--nframes", type=int, default=20, help="dump frames over the whole stroke")
+    ap.add_argument("--post-only", action="store_true", help="only redo plot and summary")
+    ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--write-doc", action="store_true",
+                    help="write the quick-run table of doc/forging.md from the summaries")
+    a = ap.parse_args(argv)
+    if a.write_doc:
+        import write_doc
+        write_doc.main()
+        return
+    if not a.case:
+        ap.error("CASE required")
+    case = load_case(a.case)
+    out = (a.out or ROOT / "build" / "forging" / f"{a.case}-{a.res}").resolve()
+    if not a.post_only:
+        run(case, a.res, a.host, a.nranks, out, a.stop, a.nframes, a.quiet)
+    s = postprocess(case, out, a.res)
+    keys = ["particles", "steps", "stroke_pct", "peak_force_kN", "resets", "die_fill_fraction",
+            "flash_fraction", "max_plastic_strain", "max_abs_detF_minus_1",
+            "ke_ie_max_after_5pct", "wall_time_s"]
+    print(f"\n{case.TITLE} ({a.res}): " + ", ".join(f"{k} {s[k]}" for k in keys))
+    print(f"output in {out}: {case.NAME}.dump, *.vtp, force_stroke.csv, force_stroke.png, summary.json")
+
+
+if __name__ == "__main__":
+    main()

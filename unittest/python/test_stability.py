@@ -1,0 +1,227 @@
+"""Hard non-forging cases stay numerically stable (issue 8), with numbers.
+
+Cases: a steel bar hitting a rigid STL die at 300 m/s, a tension bar pulled to separation
+(pair_coeff failure stretch), an elastic body vibrating freely, a spinning free body, and
+an upsetting at the edges of the documented parameter ranges (skr 1.5, reset up 0.8,
+hourglass 0, viscosity q1 0). Each reports: NaN/Inf, particles lost, particles with det F
+<= 0 (the pair's log warnings), the largest die penetration relative to l0, the largest
+particle speed against a stated bound, and the energy balance
+
+    external work = kinetic + elastic + plastic + viscous + hourglass work
+
+(compute tlsph/energy; external work = the die's contact work f_die[10] or the work of the
+prescribed boundary motion), as the mismatch relative to the largest energy term. The
+contact energy of the Hertz law and the friction dissipation are not tallied by fix
+tlsph/die (doc/fix_tlsph_die.rst); the cases that count the balance (closed) have none of
+them at the end of the run, the others report the mismatch without asserting it.
+
+CI runs short versions on 1 rank. TLSPH_STABILITY_FULL=1 (make stability) runs the long
+versions (the vibration for 100k steps) on 1 and 2 ranks. Every run writes its numbers to
+build/stability/summary.json (one entry per case and rank count; the file is merged).
+"""
+import json
+import math
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import stlgen
+from conftest import BUILD, HOST, STEEL, header, lmp, read_dump
+
+FULL = os.environ.get("TLSPH_STABILITY_FULL", "") not in ("", "0")
+RANKS = [1, 2] if FULL else [1]
+OUT = BUILD.parent / "stability"
+C0 = 5994.0    # dilatational speed of the steel, mm/ms (sqrt((K + 4G/3)/rho0))
+J2 = STEEL + " strength j2 0.5 0.002"
+
+ENERGY = """
+compute en all tlsph/energy
+variable vmag atom sqrt(vx*vx+vy*vy+vz*vz)
+compute vmax all reduce max v_vmag
+thermo_style custom step time atoms c_en[1] c_en[2] c_en[3] c_en[4] c_en[5] c_en[6] c_vmax {extra}
+thermo_modify format float %.15g lost warn
+"""
+
+
+def impact(full, Ec=80):
+    # a 4 x 4 x 10 steel bar at 300 m/s onto a rigid plane (E_c 80 GPa, the paper's value,
+    # or 200), J2 plasticity, viscosity and hourglass control; it rebounds, so the contact
+    # is empty at the end
+    steps = 3000 if full else 1200
+    s = header(box="-4 8 -4 8 -2 40", region="0 3 0 3 0 9", boundary="f f f",
+               coeff=J2 + " skr 2.01 viscosity 0.6 0 hourglass 10") + f"""
+displace_atoms all move 0.5 0.5 0.6 units box
+velocity all set 0 0 -300
+fix die all tlsph/die plane.stl stiffness {Ec}
+fix int all tlsph/integrate cfl 0.3
+variable pen equal f_die[13]
+fix pen all ave/time 1 1 1 v_pen file pen.txt
+""" + ENERGY.format(extra="f_die[10] f_die[11]") + f"thermo 20\nrun {steps}\n"
+    return s, dict(vbound=400.0, closed=True, external="f_die[10]", stl=True)
+
+
+def tension(full):
+    # a 3 x 3 x 16 bar, both end layers pulled apart at 5 m/s each (fix setforce + velocity
+    # set), bonds fail at 3 % stretch: it separates into two pieces (documented separation)
+    steps = 8000 if full else 5000
+    s = header(box="-4 8 -4 8 -40 60", region="0 2 0 2 0 15", boundary="f f f",
+               coeff=J2 + " skr 2.01 viscosity 0.6 0 hourglass 10 failure stretch 0.03") + f"""
+region top block INF INF INF INF 14.5 INF
+region bot block INF INF INF INF INF 0.5
+group top region top
+group bot region bot
+velocity top set 0 0 5
+velocity bot set 0 0 -5
+fix ft top setforce 0 0 0
+fix fb bot setforce 0 0 0
+fix int all tlsph/integrate
+timestep 5e-5
+compute dmg all tlsph/damage
+compute dmax all reduce max c_dmg
+variable power equal "5*f_fb[3] - 5*f_ft[3]"
+fix wext all ave/time 1 1 1 v_power file power.txt
+""" + ENERGY.format(extra="v_power c_dmax") + f"thermo 20\nrun {steps}\n" + \
+        "write_dump all custom final.dump id z modify format float %.15g\n"
+    return s, dict(vbound=50.0, closed=False, external="power", separation=True)
+
+
+def vibration(full):
+    # an elastic 4 x 4 x 12 bar with the velocity of its first bending mode (tip 2 m/s),
+    # free, no viscosity: kinetic and elastic energy exchange, their sum must stay
+    steps = 100000 if full else 4000
+    s = header(box="-4 8 -4 8 -4 16", region="0 3 0 3 0 11", boundary="f f f",
+               coeff=STEEL + " skr 2.01 hourglass 10") + f"""
+variable vb atom "2.0*(z/11.0)^2"
+velocity all set v_vb 0 0
+velocity all zero linear
+fix int all tlsph/integrate cfl 0.3
+""" + ENERGY.format(extra="") + f"thermo {steps // 200}\nrun {steps}\n"
+    return s, dict(vbound=10.0, closed=True, external=None)
+
+
+def spin(full):
+    # a free 6 x 6 x 4 block spinning about z at 10 rad/ms (rim speed ~60 m/s), with J2,
+    # viscosity and hourglass control: no external work, energy and angular momentum stay
+    steps = 6000 if full else 2000
+    s = header(box="-8 8 -8 8 -4 6", region="-2.5 2.5 -2.5 2.5 0 3", boundary="f f f",
+               coeff=J2 + " skr 2.01 viscosity 0.6 0 hourglass 10") + f"""
+velocity all set 0 0 0
+variable wx atom -10*y
+variable wy atom 10*x
+velocity all set v_wx v_wy 0
+fix int all tlsph/integrate cfl 0.3
+variable lz equal angmom(all,z)
+""" + ENERGY.format(extra="v_lz") + f"thermo 20\nrun {steps}\n"
+    return s, dict(vbound=100.0, closed=True, external=None, angmom="v_lz")
+
+
+def edges(full):
+    # upsetting of a 6 x 6 x 6 block between two frictionless dies at the documented edges:
+    # skr 1.5, reset up 0.8, hourglass 0, viscosity q1 0 (q2 0.5 kept), 20 % height
+    steps = 4000 if full else 2000
+    s = header(box="-6 12 -6 12 -2 10", region="0 5 0 5 0 5", boundary="f f f",
+               coeff=J2 + " skr 1.5 viscosity 0 0.5 hourglass 0") + f"""
+fix low all tlsph/die plane.stl translate 0 0 -0.5 stiffness 80
+variable dz equal "-1.2*time/{steps * 5e-5}"
+fix top all tlsph/die plane.stl translate 0 0 5.5 stiffness 80 move 0 0 v_dz
+fix reset all tlsph/reset up 0.8
+fix int all tlsph/integrate
+timestep 5e-5
+variable pen equal "f_low[13]*(f_low[13]>f_top[13]) + f_top[13]*(f_top[13]>=f_low[13])"
+fix pen all ave/time 1 1 1 v_pen file pen.txt
+variable wdie equal f_low[10]+f_top[10]
+""" + ENERGY.format(extra="v_wdie f_reset[1] f_reset[2]") + f"thermo 20\nrun {steps}\n"
+    return s, dict(vbound=50.0, closed=False, external="v_wdie", stl=True, resets=True)
+
+
+CASES = {"impact_300ms": impact, "impact_300ms_Ec200": lambda full: impact(full, 200), "tension_separation": tension, "vibration": vibration,
+         "spin": spin, "parameter_edges": edges}
+
+
+def measure(name, run, opts):
+    th = run.thermo()
+    out = run.out
+    cols = [k for k in th if k not in ("Step",)]
+    finite = all(np.all(np.isfinite(th[k])) for k in cols)
+    detf = [int(m) for m in re.findall(r"(\d+) particles? with det F <= 0", out)]
+    lost = int(th["Atoms"][0] - th["Atoms"][-1])
+    res = dict(steps=int(th["Step"][-1]), atoms=int(th["Atoms"][0]), finite=bool(finite),
+               lost=lost, detF_warnings=len(detf), detF_particles=int(sum(detf)),
+               vmax=float(np.nanmax(th["c_vmax"])), vbound=opts["vbound"],
+               nan_or_error=bool(run.errors()))
+    pen_file = run.cwd / "pen.txt"
+    if pen_file.exists():
+        pen = np.loadtxt(pen_file)[:, 1]
+        res["max_penetration_l0"] = float(pen.max() / 1.0)    # l0 = 1 mm
+    e = th["c_en[6]"]
+    e0 = e[0]
+    if opts["external"] == "power":
+        p = np.loadtxt(run.cwd / "power.txt")
+        t_step = 5e-5
+        w = np.concatenate([[0.0], np.cumsum(0.5 * (p[1:, 1] + p[:-1, 1]) * t_step)])
+        wext = w[-1]
+    elif opts["external"]:
+        wext = th[opts["external"]][-1]
+    else:
+        wext = 0.0
+    scale = max(np.abs(e).max(), abs(wext), 1e-300)
+    res["energy"] = dict(initial=float(e0), final=float(e[-1]), external_work=float(wext),
+                         kinetic=float(th["c_en[1]"][-1]), elastic=float(th["c_en[2]"][-1]),
+                         plastic=float(th["c_en[3]"][-1]), viscous=float(th["c_en[4]"][-1]),
+                         hourglass=float(th["c_en[5]"][-1]),
+                         mismatch=float((e[-1] - e0 - wext) / scale), closed=opts["closed"])
+    if "angmom" in opts:
+        L = th[opts["angmom"]]
+        res["angmom_drift"] = float(np.abs(L - L[0]).max() / abs(L[0]))
+    if opts.get("resets"):
+        res["resets"] = int(th["f_reset[1]"][-1])
+        res["last_reset_step"] = int(th["f_reset[2]"][-1])
+    if opts.get("separation"):
+        res["max_damage"] = float(th["c_dmax"][-1])
+        z = np.sort(read_dump(run.cwd / "final.dump")["z"])
+        res["largest_gap_l0"] = float(np.diff(z).max())    # between two z layers, l0 = 1
+    return res
+
+
+def save(key, res):
+    OUT.mkdir(parents=True, exist_ok=True)
+    path = OUT / "summary.json"
+    data = json.loads(path.read_text()) if path.exists() else {}
+    data[key] = res
+    path.write_text(json.dumps(data, indent=1, sort_keys=True))
+
+
+KNOWN = {"impact_300ms": "at the paper's E_c = 80 GPa a 300 m/s impact overlaps the die by "
+                         "0.26 l0 (> 0.2 l0); with E_c = 200 GPa it stays below (0.17 l0)"}
+NAMES = [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=KNOWN[n])) if n in KNOWN
+         else n for n in CASES]
+
+
+@pytest.mark.parametrize("np_ranks", RANKS)
+@pytest.mark.parametrize("name", NAMES)
+def test_hard_case(tmp_path, name, np_ranks):
+    script, opts = CASES[name](FULL)
+    if opts.get("stl"):
+        stlgen.write_ascii(tmp_path / "plane.stl", stlgen.plane(half=30.0, n=1))
+    run = lmp(script, tmp_path, np_ranks=np_ranks, check=False)
+    assert run.rc == 0, run.out[-3000:]
+    res = measure(name, run, opts)
+    res["mode"] = "full" if FULL else "ci"
+    res["ranks"] = np_ranks
+    res["host"] = HOST
+    save(f"{name}.{HOST}.np{np_ranks}.{res['mode']}", res)
+    assert res["finite"] and not res["nan_or_error"]
+    assert res["lost"] == 0
+    assert res["detF_particles"] == 0, res
+    assert res["vmax"] < opts["vbound"], res
+    if "max_penetration_l0" in res:
+        assert res["max_penetration_l0"] < 0.2, res
+    if "angmom_drift" in res:
+        assert res["angmom_drift"] < 1e-6, res
+    if opts.get("separation"):
+        assert res["largest_gap_l0"] > 2.01, res    # separated: no bond spans the gap (skr 2.01)
+    if opts["closed"]:
+        assert abs(res["energy"]["mismatch"]) < 0.02, res["energy"]
