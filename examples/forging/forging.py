@@ -194,27 +194,15 @@ def last_vtp(outdir, prefix):
     return files[-1] if files else None
 
 
-def vtp_fill(path, cavity=None, l0=None):
-    """Filled area / area over the die faces (or the faces where cavity(centroids) holds).
-
-    A face is filled when the die map marks it touched, or, with l0 given, when a touched
-    face lies within about half a particle spacing (l0/2 cells, 27 neighbours): a particle
-    touches only the nearest face of a surface meshed finer than the particles, yet covers
-    about l0 x l0 of it."""
+def vtp_fill(path, cavity=None):
+    """Filled area / area over the die faces (or the faces where cavity(centroids) holds);
+    fix tlsph/die marks every face within a particle's contact distance as touched."""
     pts, tris, cells = read_vtp(path)
     t = pts[tris]
     cen = t.mean(axis=1)
     area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
     sel = np.ones(len(tris), bool) if cavity is None else np.asarray(cavity(cen), bool)
     filled = cells.get("Contact", np.zeros(len(tris))) > 0.5
-    if l0 is not None and filled.any():
-        cell = np.floor(cen / (0.5 * l0)).astype(np.int64)
-        key = lambda c: (c[:, 0] * 1_000_003 + c[:, 1]) * 1_000_033 + c[:, 2]   # noqa: E731
-        touched = np.unique(key(cell[filled]))
-        near = np.zeros(len(tris), bool)
-        for off in np.array(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1])).reshape(3, -1).T:
-            near |= np.isin(key(cell + off), touched)
-        filled |= near
     return float((area * (filled & sel)).sum() / max((area * sel).sum(), 1e-300))
 
 

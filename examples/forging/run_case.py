@@ -123,7 +123,7 @@ def postprocess(case, out, res):
     fill = {}
     for die in case.FILL_DIES:
         f = fg.last_vtp(out, die)
-        fill[die] = fg.vtp_fill(f, lambda c, die=die: case.cavity_faces(die, c), l0) if f else None
+        fill[die] = fg.vtp_fill(f, lambda c, die=die: case.cavity_faces(die, c)) if f else None
     pct = 100 * d["stroke_mm"] / case.vars_for(l0)["stroke"]
     late = pct >= 5
     keie = d["ke_ie"][late] if late.any() else d["ke_ie"]

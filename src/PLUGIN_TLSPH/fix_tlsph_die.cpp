@@ -433,10 +433,12 @@ void FixTLSPHDie::contact(int i)
     Fn += f * c.n;
     kn_sum += kn;
     if (tally) face_fn[c.face] += f;
-    face_touched[c.face] = 1.0;
     face_pen[c.face] = std::max(face_pen[c.face], delta);
     maxpen = std::max(maxpen, delta);
   }
+  // the die map counts every face within the contact distance as touched, not only the
+  // accepted contact planes: a particle covers about l0 x l0 of a finely meshed surface
+  for (const Contact &c : cand) face_touched[c.face] = 1.0;
   const Vec3 F = Fn + friction(pa + HIST, Fn, kn_sum, vrel, m, i);
   for (int k = 0; k < 3; k++) {
     atom->f[i][k] += F[k];
