@@ -143,6 +143,24 @@ def plate_dies(part, land, depth, shifts):
 
 
 
+def save_dies(dies, outdir):
+    """Each die surface of {name: mesh} as outdir/name.stl."""
+    for name, surf in dies.items():
+        save_stl(surf, Path(outdir) / f"{name}.stl")
+    return dies
+
+
+def plate_flash_fraction(half_thickness, pos, l0):
+    """Particles outside a plate part's outline (in plan view) at the end: the flash."""
+    t = np.array([half_thickness(x, y) for x, y in pos[:, :2]])
+    return float(np.mean(t < -0.5 * l0))
+
+
+def plate_cavity_faces(half_thickness, centroids):
+    """Faces of a plate part's die map inside the part outline (not the flash lands)."""
+    return np.array([half_thickness(x, y) > 0.05 for x, y in centroids[:, :2]])
+
+
 # ----------------------------------------------------------------------------- readers
 def read_dump_frames(path):
     """All snapshots of a LAMMPS text dump: list of (step, dict column -> array)."""

@@ -40,7 +40,7 @@ loading of a steel block, paper units (mm, ms, kg, GPa): E 210, nu 0.3, rho0 7.7
 import numpy as np
 import pytest
 
-from conftest import lmp, read_print
+from conftest import header, lmp, read_print
 
 E, NU, RHO0, SIG_Y = 210.0, 0.3, 7.7e-6, 0.5
 G = E / (2.0 * (1.0 + NU))
@@ -63,22 +63,8 @@ AFFINE_COLS = ["t", "svm_min", "svm_max", "sxx_min", "sxx_max", "syy_min", "syy_
 
 def affine_script(rate, H, nsteps, dt=1.0e-4, n=6):
     reduce_cols = "c_st[7] c_st[1] c_st[2] c_st[3] f_state[12] c_F[10]"
-    return f"""
-units si
-dimension 3
-boundary s s s
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-neighbor 0.3 bin
-lattice sc 1.0
-region box block -0.5 {n - 0.5} -0.5 {n - 0.5} -0.5 {n - 0.5}
-create_box 1 box
-create_atoms 1 box
-mass 1 {RHO0}
-pair_style tlsph
-pair_coeff 1 1 rho0 {RHO0} E {E} nu {NU} skr 2.01 strength j2 {SIG_Y} {H}
-fix state all tlsph/state
+    return header(box=f"-0.5 {n - 0.5} -0.5 {n - 0.5} -0.5 {n - 0.5}",
+                  coeff=f"rho0 {RHO0} E {E} nu {NU} skr 2.01 strength j2 {SIG_Y} {H}") + f"""
 fix X0 all store/state 0 x y z
 variable rate equal {rate}
 variable lam equal exp(v_rate*time)
@@ -169,22 +155,8 @@ def block_script(H, nx=6, nz=24, rate=0.2, strain=0.03):
     v_end = rate * (nz - 1) / 2.0                                  # mm/ms, each end
     t_end = (nz - 1) * (1.0 - np.exp(-strain)) / (2.0 * v_end)     # ln(h0/h) = strain
     lo, hi = nz // 3, nz - nz // 3                                  # middle third of layers
-    return f"""
-units si
-dimension 3
-boundary s s s
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-neighbor 0.3 bin
-lattice sc 1.0
-region box block -0.5 {nx - 0.5} -0.5 {nx - 0.5} -0.5 {nz - 0.5}
-create_box 1 box
-create_atoms 1 box
-mass 1 {RHO0}
-pair_style tlsph
-pair_coeff 1 1 rho0 {RHO0} E {E} nu {NU} skr 2.01 strength j2 {SIG_Y} {H}
-fix state all tlsph/state
+    return header(box=f"-0.5 {nx - 0.5} -0.5 {nx - 0.5} -0.5 {nz - 0.5}",
+                  coeff=f"rho0 {RHO0} E {E} nu {NU} skr 2.01 strength j2 {SIG_Y} {H}") + f"""
 region bot block INF INF INF INF INF 0.5
 region top block INF INF INF INF {nz - 1.5} INF
 group bot region bot

@@ -98,15 +98,12 @@ def make_dies(outdir, l0):
     v = vars_for(l0)
     dies = fg.plate_dies(part_solid(), LAND, 12.0, {"lower": -0.5 * FLASH_GAP,
                                                     "upper": 0.5 * FLASH_GAP + v["stroke"]})
-    for name, surf in dies.items():
-        fg.save_stl(surf, outdir / f"{name}.stl")
-    return dies
+    return fg.save_dies(dies, outdir)
 
 
 def flash_fraction(pos, l0):
-    t = np.array([half_thickness(x, y) for x, y in pos[:, :2]])
-    return float(np.mean(t < -0.5 * l0))
+    return fg.plate_flash_fraction(half_thickness, pos, l0)
 
 
 def cavity_faces(die, centroids):
-    return np.array([half_thickness(x, y) > 0.05 for x, y in centroids[:, :2]])
+    return fg.plate_cavity_faces(half_thickness, centroids)

@@ -74,17 +74,12 @@ def make_dies(outdir, l0):
     v = vars_for(l0)
     dies = fg.plate_dies(part_solid(), LAND, 8.0, {"lower": -0.5 * FLASH_GAP,
                                                    "upper": v["HZ"] - 0.5 * FLASH_GAP + 0.1})
-    for name, surf in dies.items():
-        fg.save_stl(surf, outdir / f"{name}.stl")
-    return dies
+    return fg.save_dies(dies, outdir)
 
 
 def flash_fraction(pos, l0):
-    """Particles outside the part's outline (in plan view) at the end: the flash."""
-    t = np.array([half_thickness(x, y) for x, y in pos[:, :2]])
-    return float(np.mean(t < -0.5 * l0))
+    return fg.plate_flash_fraction(half_thickness, pos, l0)
 
 
 def cavity_faces(die, centroids):
-    """Faces of the die map inside the part outline (not the flash lands)."""
-    return np.array([half_thickness(x, y) > 0.05 for x, y in centroids[:, :2]])
+    return fg.plate_cavity_faces(half_thickness, centroids)
