@@ -44,7 +44,7 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     work_viscous(0.0), work_hourglass(0.0), energy_elastic(0.0), state(nullptr),
     tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), output_requested(0),
     nmax_out(0), dt_crit(0.0), nbad_all(0), maxwarn(10), reset_up(0.0), reset_length(0.0),
-    nmax_trip(0)
+    nmax_trip(0), spacing_stale(true)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -285,6 +285,7 @@ double PairTLSPH::support_radius(int i) const
 
 void PairTLSPH::build_partners(const std::vector<char> *only)
 {
+  spacing_stale = true;    // V0 changes here (first build, resets)
   double **x = atom->x;
   int *mask = atom->mask;
   tagint *tag = atom->tag;
@@ -529,6 +530,7 @@ void PairTLSPH::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   if (!state->built) build_partners();
   else if (neighbor->ago == 0) resolve_partners();
+  if (spacing_stale || neighbor->ago == 0) refresh_spacing();    // V0 or atom order changed
   if (output_requested) grow_output();
 
   int fl = output_requested ? OUT : 0;
@@ -552,6 +554,19 @@ void PairTLSPH::compute(int eflag, int vflag)
   static constexpr auto table = eval_table(std::make_index_sequence<32>{});
   (this->*table[fl])();
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+// l0 of every local particle, so that a step takes no cube root per particle
+void PairTLSPH::refresh_spacing()
+{
+  const int nlocal = atom->nlocal;
+  const bool d3 = domain->dimension == 3;
+  spacing.resize(nlocal);
+  for (int i = 0; i < nlocal; i++) {
+    const double vol = state->state[i][Col::VOL0];
+    spacing[i] = d3 ? std::cbrt(vol) : std::sqrt(vol);
+  }
+  spacing_stale = false;
 }
 
 int PairTLSPH::pack_forward_comm(int n, int *list, double *buf, int, int *)
@@ -669,9 +684,9 @@ template <int FL> void PairTLSPH::eval()
         }
       }
     }
+    const double l0 = spacing[i];
     if (FL & TRIP) {
-      const double vol = st[i][Col::VOL0];
-      const double hsup = m.skr * ((dim == 3) ? std::cbrt(vol) : std::sqrt(vol));
+      const double hsup = m.skr * l0;
       tripratio[i] = std::sqrt(trip2) / (reset_length > 0.0 ? reset_length : reset_up * hsup);
     }
     if (dim == 2) F(2, 2) = 1.0;
@@ -715,10 +730,8 @@ template <int FL> void PairTLSPH::eval()
     }
 
     // CFL limit of this particle: spacing / (dilatational speed + |v|)
-    const double l0 = (dim == 3) ? std::cbrt(vol0) : std::sqrt(vol0);
     dtmin = std::min(dtmin, l0 / (m.c0 + vi.norm()));
 
-    const double rho_i = mi / (J * vol0);
     const double h = m.skr * l0;
     // hourglass: elastic form (Eq. 18) until the particle flows plastically (eps_p above
     // 1e-3, the switch MACHDYN uses), then the viscous form
@@ -735,24 +748,26 @@ template <int FL> void PairTLSPH::eval()
         const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
         const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
         const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
-        const double r = dx.norm();
+        const double r2 = dx.squaredNorm();
         if (FL & VISC) {
           const double mj = rmass ? rmass[j] : mass[type[j]];
-          const Vec3 fv = viscosity_force(dx, dv, r, b[BCol::B_DW], h, mi, mj, rho_i, m.c0, m.q1, m.q2);
+          const Vec3 fv = viscosity_force(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0,
+                                          m.q1, m.q2);
           fij += fv;
           if ((FL & OUT) && advance) work_viscous += dt * fv.dot(dv);
         }
         if (FL & HG) {
           const Vec3 fh = hg_plastic
-              ? hourglass_viscous_force(Fd, dX, dx, dv, r, hgc * b[BCol::B_W])
-              : hourglass_force(F, dX, dx, r, hgc * b[BCol::B_W]);
+              ? hourglass_viscous_force(Fd, dX, dx, dv, r2, hgc * b[BCol::B_W])
+              : hourglass_force(F, dX, dx, r2, hgc * b[BCol::B_W]);
           fij += fh;
           // its work by the trapezoid rule: x moved by dt v(n+1/2) while the force went
-          // from f(n) to f(n+1); the previous force is kept with the bond
-          double *fho = state->bond[i] + p * NBOND + BCol::B_FH;
-          if ((FL & OUT) && advance)
-            work_hourglass += 0.5 * dt * (Vec3(fho[0], fho[1], fho[2]) + fh).dot(dv);
-          for (int k = 0; k < 3; k++) fho[k] = fh[k];
+          // from f(n) to f(n+1); the previous force is kept with the bond (only for the tally)
+          if (FL & OUT) {
+            double *fho = state->bond[i] + p * NBOND + BCol::B_FH;
+            if (advance) work_hourglass += 0.5 * dt * (Vec3(fho[0], fho[1], fho[2]) + fh).dot(dv);
+            for (int k = 0; k < 3; k++) fho[k] = fh[k];
+          }
         }
         if (FL & OUT) {
           hg_num += b[BCol::B_W] * (F * dX - dx).norm() / dX.norm();

@@ -82,6 +82,9 @@ class PairTLSPH : public Pair {
   void grow_output();
   void report_bad(const std::vector<tagint> &, const char *);
   double support_radius(int i) const;
+  std::vector<double> spacing;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
+  bool spacing_stale;
+  void refresh_spacing();
 };
 
 }    // namespace LAMMPS_NS

@@ -10,30 +10,33 @@
 
 #include "tlsph_tensor.h"
 
+#include <cmath>
+
 namespace TLSPH {
 
 // Artificial viscosity, Eq. 13-14, half of the pair's force on i from i's side.
-// dx = x_j - x_i, dv = v_j - v_i, r = |dx|, dw = W'(|X_ij|) <= 0, h the support radius.
-// Acts only on approaching pairs (dv . dx < 0) as Eq. 14 says; repulsive along dx.
-inline Vec3 viscosity_force(const Vec3 &dx, const Vec3 &dv, double r, double dw, double h,
-                            double mi, double mj, double rho_i, double c, double q1, double q2)
+// dx = x_j - x_i, dv = v_j - v_i, r2 = |dx|^2, dw = W'(|X_ij|) <= 0, h the support radius,
+// vol_i = m_i / rho_i the current volume of i. Acts only on approaching pairs
+// (dv . dx < 0) as Eq. 14 says; repulsive along dx. With Pi = eta (-q1 c + q2 eta) / rho_i
+// the force -m_i m_j Pi grad_i W / 2 is vol_i m_j (-q1 c + q2 eta) (eta / r) dw dx / 2.
+inline Vec3 viscosity_force(const Vec3 &dx, const Vec3 &dv, double r2, double dw, double h,
+                            double vol_i, double mj, double c, double q1, double q2)
 {
   const double vr = dv.dot(dx);
   if (vr >= 0.0) return Vec3::Zero();
-  const double eta = h * vr / (r * r + 0.01 * h * h);       // eta_ij of Eq. 14
-  const double pi = (-q1 * c * eta + q2 * eta * eta) / rho_i;
-  return (0.5 * mi * mj * pi * dw / r) * dx;                 // -m_i m_j Pi grad_i W, halved
+  const double r = std::sqrt(r2);
+  const double eta_r = h * vr / ((r2 + 0.01 * h * h) * r);    // eta_ij of Eq. 14, over r
+  return (0.5 * vol_i * mj * (-q1 * c + q2 * eta_r * r) * eta_r * dw) * dx;
 }
 
 // Hourglass control, Eq. 16-18, this side's half: error of the ideal separation F_i X_ij
 // projected on the current bond, restoring force along the bond of magnitude
-// Hg/4 E V_i V_j W |(F_i X_ij - x_ij) . e| / |X_ij|^2.
-inline Vec3 hourglass_force(const Mat3 &Fi, const Vec3 &dX, const Vec3 &dx, double r,
+// Hg/4 E V_i V_j W |(F_i X_ij - x_ij) . e| / |X_ij|^2 (r2 = |x_ij|^2: one division, no root).
+inline Vec3 hourglass_force(const Mat3 &Fi, const Vec3 &dX, const Vec3 &dx, double r2,
                             double coeff_vvw)
 {
   const Vec3 eps = Fi * dX - dx;              // Eq. 16-17, this side
-  const double proj = eps.dot(dx) / r;
-  return (-coeff_vvw * proj / (dX.squaredNorm() * r)) * dx;    // Eq. 18
+  return (-coeff_vvw * eps.dot(dx) / (dX.squaredNorm() * r2)) * dx;    // Eq. 18
 }
 
 // Hourglass control in plastic flow: once a particle flows plastically, the non-affine
@@ -42,10 +45,10 @@ inline Vec3 hourglass_force(const Mat3 &Fi, const Vec3 &dX, const Vec3 &dx, doub
 // error of Eq. 17, F-dot_i X_ij - v_ij, projected on the bond, with the coefficient
 // Hg/4 rho0 c0 V_i V_j W / |X_ij| (force per unit velocity).
 inline Vec3 hourglass_viscous_force(const Mat3 &Fdi, const Vec3 &dX, const Vec3 &dx,
-                                    const Vec3 &dv, double r, double coeff_vvw)
+                                    const Vec3 &dv, double r2, double coeff_vvw)
 {
-  const double proj = (Fdi * dX - dv).dot(dx) / r;
-  return (-coeff_vvw * proj / (dX.norm() * r)) * dx;
+  const double e_dx = (Fdi * dX - dv).dot(dx);
+  return (-coeff_vvw * e_dx / (std::sqrt(dX.squaredNorm()) * r2)) * dx;
 }
 
 }    // namespace TLSPH
