@@ -5,7 +5,7 @@ export TLSPH_CACHE
 HOSTS_ENV := $(TLSPH_CACHE)/hosts.env
 CTEST_FLAGS ?= --output-on-failure
 
-.PHONY: all hosts build build-pypi build-debian test test-pypi test-debian demo bench sanitize stability clean
+.PHONY: all hosts build build-pypi build-debian test test-pypi test-debian demo bench accuracy sanitize stability clean
 
 all: build
 
@@ -36,6 +36,13 @@ demo: build-pypi
 
 bench: build
 	tools/bench.sh
+
+# accuracy versus cost: every scene and knob (about 90 runs, 2 at a time; tens of minutes
+# on 2 cores), build/accuracy/summary.json, then doc/accuracy-cost.md and its plots
+ACCURACY_JOBS ?= 2
+accuracy: build-pypi
+	$(TLSPH_CACHE)/venv-pypi/bin/python bench/accuracy.py --jobs $(ACCURACY_JOBS)
+	$(TLSPH_CACHE)/venv-pypi/bin/python bench/accuracy.py --write-doc
 
 # ASan + UBSan build (build/sanitize-pypi): GoogleTest, fuzz.stl and a 200-step forging-like
 # prefix on 1 and 2 ranks, clean or failing (doc/stability.md); SANITIZE_HOST=debian for the other

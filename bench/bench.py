@@ -55,6 +55,11 @@ PLUGIN_EFFECTS = [
     ("+viscosity", "strength j2 0.5 0.002 viscosity 0.6 0"),
     ("+hourglass", "strength j2 0.5 0.002 viscosity 0.6 0 hourglass 10"),
 ]
+# an effect switched off by its keyword (value 0) must cost what leaving the keyword out does
+DISABLED_TAIL = "strength j2 0.5 0.002 viscosity 0 0 hourglass 0"
+# cost per particle-step against the problem size (plugin, full settings, 1 rank):
+# cubes of about 10k, 100k and 500k particles, steps for about 4-5 M particle-steps each
+SCALING = [((22, 22, 22), 400), ((46, 46, 46), 50), ((80, 80, 80), 10)]
 # MACHDYN settings (q1, Hg) matched to the plugin variants
 MACHDYN_MATCH = {"+plasticity": (0.0, 0.0), "+hourglass": (0.6, 10.0)}
 
@@ -242,8 +247,13 @@ def bench_host(host, outdir, reps):
     for name, (q1, hg) in MACHDYN_MATCH.items():
         cases.append(Case(f"machdyn small {name}", "machdyn", host, 1,
                           machdyn_input(nx, ny, nz, STEPS_SMALL, q1, hg), outdir))
+    cases.append(Case("plugin small +plasticity, effects 0", "plugin", host, 1,
+                      plugin_input(nx, ny, nz, STEPS_SMALL, DISABLED_TAIL), outdir))
     full_tail = PLUGIN_EFFECTS[-1][1]
     q1, hg = MACHDYN_MATCH["+hourglass"]
+    for (sx, sy, sz), steps in SCALING:
+        cases.append(Case(f"plugin scaling {sx * sy * sz}", "plugin", host, 1,
+                          plugin_input(sx, sy, sz, steps, full_tail), outdir))
     cases.append(Case("plugin small +hourglass 2 ranks", "plugin", host, 2,
                       plugin_input(nx, ny, nz, STEPS_SMALL, full_tail), outdir))
     cases.append(Case("machdyn small +hourglass 2 ranks", "machdyn", host, 2,
@@ -291,8 +301,30 @@ def summarise(m):
         return (l["mem_mb_per_rank"] - s["mem_mb_per_rank"]) * MIB / \
             (l["particles"] - s["particles"])
 
+    # cost per particle-step against size, 10k to 500k (the 54k block included)
+    sizes = sorted([(v["particles"], v["cpu_us_per_particle_step"], v["us_per_particle_step"], k)
+                    for k, v in m.items() if k.startswith("plugin scaling")
+                    or k == "plugin large +hourglass 1 rank"])
+    cpu_us = [c for _, c, _, _ in sizes]
+    scaling = {
+        "points": [{"particles": n, "cpu_us_per_particle_step": c, "us_per_particle_step": u,
+                    "case": k} for n, c, u, k in sizes],
+        "max_over_min_cpu": max(cpu_us) / min(cpu_us) if cpu_us else None,
+        "target": "flat within 20 % from 10k to 500k particles (max/min <= 1.2)",
+    }
+    off, nokw = m["plugin small +plasticity, effects 0"], m["plugin small +plasticity"]
+    disabled = {
+        "pair_coeff": DISABLED_TAIL,
+        "cpu_percent_over_keyword_left_out":
+            100.0 * (off["cpu_us_per_particle_step"] / nokw["cpu_us_per_particle_step"] - 1.0),
+        "loop_percent_over_keyword_left_out":
+            100.0 * (off["us_per_particle_step"] / nokw["us_per_particle_step"] - 1.0),
+        "target": "within 2 %",
+    }
     return {
         "measurements": m,
+        "scaling": scaling,
+        "disabled_effects": disabled,
         "plugin_particle_steps_per_s": {
             "plasticity_q1_0_hg_0": ps("plugin small +plasticity"),
             "full_q1_0.6_hg_10": ps("plugin small +hourglass")},
@@ -350,6 +382,14 @@ def fmt_table(summary):
                      f"MACHDYN {s['machdyn_small']:.2f} / {s['machdyn_large']:.2f}")
         lines.append(f"  {'bytes per particle':40s} plugin {b['plugin']:.0f}, "
                      f"MACHDYN {b['machdyn']:.0f}")
+        if h.get("scaling"):
+            lines.append("  CPU us per particle-step by size: " + ", ".join(
+                f"{p['particles']}: {p['cpu_us_per_particle_step']:.3f}"
+                for p in h["scaling"]["points"]) +
+                f" (max/min {h['scaling']['max_over_min_cpu']:.2f})")
+        if h.get("disabled_effects"):
+            lines.append("  effects off by keyword vs left out: "
+                         f"{h['disabled_effects']['cpu_percent_over_keyword_left_out']:+.1f} % CPU")
         lines.append("  plugin effect costs, us per particle-step (marginal): loop time | CPU time")
         for e in h["plugin_effect_costs"]:
             marg = cmarg = ""
@@ -450,6 +490,24 @@ def write_doc(summary, path):
                  f"{LARGE[0] * LARGE[1] * LARGE[2]}-particle runs are too short to yield "
                  f"({m['plugin large +hourglass 1 rank']['yielded_at_end']} and "
                  f"{m['machdyn large +hourglass 1 rank']['yielded_at_end']}).\n")
+        sc = h.get("scaling")
+        if sc:
+            L.append("Cost per particle-step against the problem size (plugin, q1 0.6, Hg 10, "
+                     "1 rank; target: " + sc["target"] + "):\n")
+            L.append("| particles | CPU us per particle-step | loop us per particle-step |")
+            L.append("|---:|---:|---:|")
+            for pt in sc["points"]:
+                L.append(f"| {pt['particles']} | {pt['cpu_us_per_particle_step']:.4f} | "
+                         f"{pt['us_per_particle_step']:.4f} |")
+            L.append(f"\nLargest over smallest CPU cost per particle-step: "
+                     f"{sc['max_over_min_cpu']:.2f}.\n")
+        de = h.get("disabled_effects")
+        if de:
+            L.append(f"An effect switched off by its keyword (`{de['pair_coeff']}`) against the "
+                     f"keywords left out: {de['cpu_percent_over_keyword_left_out']:+.1f} % CPU "
+                     f"time, {de['loop_percent_over_keyword_left_out']:+.1f} % loop time "
+                     f"(target {de['target']}; the step's loops are compiled per effect set, so "
+                     "the two runs execute the same code).\n")
         L.append("Plugin effect costs (3456 particles, 1 rank, each row adds to the previous):\n")
         L.append("| variant | pair_coeff tail | loop: us per particle-step | marginal [us] | "
                  "marginal [% of elastic] | CPU: us per particle-step | marginal [us] | "

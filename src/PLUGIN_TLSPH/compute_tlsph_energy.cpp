@@ -1,8 +1,9 @@
 /* ----------------------------------------------------------------------
    TLSPH plugin: compute tlsph/energy
    Global vector: 1 kinetic energy of the group, 2 stored elastic energy, 3 plastic work,
-   4 viscous work, 5 hourglass work (3-5 accumulated since the pair was defined),
-   6 the sum 1-5, which an energy balance compares with the external work.
+   4 viscous work, 5 hourglass work (3-5 accumulated since the pair was defined and
+   carried across restart files by fix tlsph/state), 6 the sum 1-5, which an energy
+   balance compares with the external work.
 ------------------------------------------------------------------------- */
 
 #include "compute_tlsph_energy.h"

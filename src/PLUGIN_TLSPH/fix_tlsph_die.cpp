@@ -45,7 +45,7 @@ using TLSPH::Vec3;
 using TLSPH::hertz_force;
 using TLSPH::hertz_stiffness;
 
-static constexpr int RESTART_VERSION = 1;
+static constexpr int RESTART_VERSION = 2;
 static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
 
 FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
@@ -508,10 +508,11 @@ void FixTLSPHDie::post_force(int /*vflag*/)
   // work the die does on the particles over the step (trapezoid in the force)
   for (int k = 0; k < 3; k++) {
     work += 0.5 * (fsum[k] + fsum_prev[k]) * step_disp[k];
-    fsum_prev[k] = fsum[k];
+    if (!(update->setupflag && prev_read)) fsum_prev[k] = fsum[k];
   }
   step_disp = Vec3::Zero();
   if (!update->setupflag) face_steps++;
+  if (!update->setupflag) prev_read = 0;
   reduced = fill_reduced = 0;
 }
 
@@ -647,10 +648,11 @@ int FixTLSPHDie::unpack_exchange(int nlocal, double *buf)
 void FixTLSPHDie::write_restart(FILE *fp)
 {
   const int nf = mesh.faces.size();
-  std::vector<double> list(12 + 2 * nf);
+  std::vector<double> list(15 + 2 * nf);
   MPI_Allreduce(&work, &list[11], 1, MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(face_touched.data(), &list[12], nf, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(face_pen.data(), &list[12 + nf], nf, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(fsum_prev, &list[12 + 2 * nf], 3, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
   list[0] = RESTART_VERSION;
   list[1] = nf;
@@ -684,6 +686,8 @@ void FixTLSPHDie::restart(char *buf)
     face_touched[f] = list[12 + f];
     face_pen[f] = list[12 + nf + f];
   }
+  for (int k = 0; k < 3; k++) fsum_prev[k] = comm->me == 0 ? list[12 + 2 * nf + k] : 0.0;
+  prev_read = 1;
 }
 
 int FixTLSPHDie::pack_restart(int i, double *buf)

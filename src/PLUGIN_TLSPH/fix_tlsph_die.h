@@ -84,6 +84,7 @@ class FixTLSPHDie : public Fix {
 
   // tallies of this rank: force on the particles, contacts, max penetration, work
   double fsum[3], fsum_prev[3], ncontact, maxpen, work;
+  int prev_read = 0;    // 1 from read_restart until the first step: setup keeps fsum_prev
   double global[13];
   int reduced, fill_reduced;
   std::vector<Contact> cand, accepted;

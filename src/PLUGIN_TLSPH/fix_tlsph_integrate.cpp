@@ -4,13 +4,19 @@
    its group, so stock fixes (fix move, fix setforce, velocity set) can drive subgroups.
    With "cfl S" the step is S times the smallest particle limit l0/(c0 + |v|) over all
    ranks, set at the end of every step for the next one.
+   A restart file written during a run also holds each atom's force of that step and the
+   CFL limit: forces that depend on velocity were evaluated with v(n+1/2) in the step, so
+   recomputing them in the continued run's setup (with v(n+1)) would change its first
+   step. The first step after read_restart kicks with the stored forces instead.
 ------------------------------------------------------------------------- */
 
 #include "fix_tlsph_integrate.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
 #include "force.h"
+#include "memory.h"
 #include "modify.h"
 #include "output.h"
 #include "pair_tlsph.h"
@@ -23,8 +29,12 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
+static constexpr int RESTART_VERSION = 1;    // layout of the global and per-atom records
+static constexpr int NREC = 4;               // per-atom record: length, f (3)
+
 FixTLSPHIntegrate::FixTLSPHIntegrate(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), cfl(0.0), dtmax(0.0), pair(nullptr)
+    Fix(lmp, narg, arg), cfl(0.0), dtmax(0.0), dtlimit(0.0), dtlimit_read(0.0),
+    frestart(nullptr), nmax(atom->nmax), pair(nullptr)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -47,6 +57,19 @@ FixTLSPHIntegrate::FixTLSPHIntegrate(LAMMPS *lmp, int narg, char **arg) :
   size_vector = 2;
   global_freq = 1;
   extvector = 0;
+  restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  maxexchange = NREC;
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+}
+
+FixTLSPHIntegrate::~FixTLSPHIntegrate()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(frestart);
 }
 
 int FixTLSPHIntegrate::setmask()
@@ -65,7 +88,7 @@ void FixTLSPHIntegrate::init()
 
 void FixTLSPHIntegrate::setup(int /*vflag*/)
 {
-  if (cfl > 0.0) adapt_dt();
+  if (cfl > 0.0) adapt_dt(dtlimit_read);
 }
 
 void FixTLSPHIntegrate::reset_dt()
@@ -80,6 +103,7 @@ void FixTLSPHIntegrate::initial_integrate(int /*vflag*/)
   const double *rmass = atom->rmass, *mass = atom->mass;
   const int *type = atom->type, *mask = atom->mask;
   const int nlocal = atom->nlocal;
+  if (frestart) restore_forces();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double dtfm = dtf / (rmass ? rmass[i] : mass[type[i]]);
@@ -105,15 +129,19 @@ void FixTLSPHIntegrate::final_integrate()
 
 void FixTLSPHIntegrate::end_of_step()
 {
-  adapt_dt();
+  adapt_dt(0.0);
 }
 
-// next step = cfl x global minimum particle limit, as fix dt/reset does it
-void FixTLSPHIntegrate::adapt_dt()
+// next step = cfl x global minimum particle limit (measured now unless limit > 0),
+// as fix dt/reset does it
+void FixTLSPHIntegrate::adapt_dt(double limit)
 {
-  double dtloc = pair->stable_dt(), dtall;
-  MPI_Allreduce(&dtloc, &dtall, 1, MPI_DOUBLE, MPI_MIN, world);
-  double dt = cfl * dtall;
+  if (!(limit > 0.0)) {
+    double dtloc = pair->stable_dt();
+    MPI_Allreduce(&dtloc, &limit, 1, MPI_DOUBLE, MPI_MIN, world);
+  }
+  dtlimit = limit;
+  double dt = cfl * limit;
   if (dtmax > 0.0) dt = std::min(dt, dtmax);
   if (!(dt > 0.0) || dt >= 1.0e299) return;    // no TLSPH particles yet
   update->update_time();
@@ -129,4 +157,125 @@ double FixTLSPHIntegrate::compute_vector(int n)
 {
   if (n == 0) return update->dt;
   return update->atime + (update->ntimestep - update->atimestep) * update->dt;
+}
+
+/* ----------------------------------------------------------------------
+   restart: global record = version, 1 if written during a run (then the per-atom records
+   hold the step's forces), the CFL limit of the step; per-atom record = length, f
+------------------------------------------------------------------------- */
+
+// during a run atom->f holds the forces of the step just completed; outside one (command
+// write_restart) atoms may have migrated since, and the next run recomputes its forces
+bool FixTLSPHIntegrate::in_run() const
+{
+  return update->whichflag == 1;
+}
+
+void FixTLSPHIntegrate::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  const bool run = in_run();
+  double list[3] = {(double) RESTART_VERSION, run ? 1.0 : 0.0, run ? dtlimit : 0.0};
+  int size = 3 * sizeof(double);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 3, fp);
+}
+
+void FixTLSPHIntegrate::restart(char *buf)
+{
+  auto *list = (double *) buf;
+  const int version = static_cast<int>(list[0]);
+  if (version != RESTART_VERSION)
+    error->all(FLERR,
+               "Fix tlsph/integrate: restart file holds record version {}, this plugin reads "
+               "version {}; rerun from the input with this plugin version",
+               version, RESTART_VERSION);
+  if (list[1] == 0.0) return;
+  dtlimit_read = list[2];
+  memory->create(frestart, nmax, NREC, "tlsph/integrate:frestart");
+  for (int i = 0; i < nmax; i++) frestart[i][0] = 0.0;
+}
+
+int FixTLSPHIntegrate::pack_restart(int i, double *buf)
+{
+  if (!in_run()) {
+    buf[0] = 1;
+    return 1;
+  }
+  buf[0] = NREC;
+  for (int k = 0; k < 3; k++) buf[1 + k] = atom->f[i][k];
+  return NREC;
+}
+
+void FixTLSPHIntegrate::unpack_restart(int nlocal, int nth)
+{
+  if (!frestart) return;
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  if (static_cast<int>(extra[nlocal][m]) != NREC) return;
+  frestart[nlocal][0] = 1.0;
+  for (int k = 0; k < 3; k++) frestart[nlocal][1 + k] = extra[nlocal][m + 1 + k];
+}
+
+int FixTLSPHIntegrate::size_restart(int /*nlocal*/)
+{
+  return in_run() ? NREC : 1;
+}
+
+int FixTLSPHIntegrate::maxsize_restart()
+{
+  return NREC;
+}
+
+// the first step after read_restart kicks its group with the stored forces
+void FixTLSPHIntegrate::restore_forces()
+{
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((mask[i] & groupbit) && frestart[i][0] > 0.0)
+      for (int k = 0; k < 3; k++) f[i][k] = frestart[i][1 + k];
+  memory->destroy(frestart);
+  dtlimit_read = 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   the stored forces move with their atoms until they are used; nothing otherwise
+------------------------------------------------------------------------- */
+
+void FixTLSPHIntegrate::grow_arrays(int nmax_new)
+{
+  nmax = nmax_new;
+  if (frestart) memory->grow(frestart, nmax, NREC, "tlsph/integrate:frestart");
+}
+
+void FixTLSPHIntegrate::copy_arrays(int i, int j, int /*delflag*/)
+{
+  if (frestart) memcpy(frestart[j], frestart[i], NREC * sizeof(double));
+}
+
+// an atom created after read_restart gets the force its first setup computes
+void FixTLSPHIntegrate::set_arrays(int i)
+{
+  if (frestart) frestart[i][0] = 0.0;
+}
+
+int FixTLSPHIntegrate::pack_exchange(int i, double *buf)
+{
+  if (!frestart) return 0;
+  memcpy(buf, frestart[i], NREC * sizeof(double));
+  return NREC;
+}
+
+int FixTLSPHIntegrate::unpack_exchange(int nlocal, double *buf)
+{
+  if (!frestart) return 0;
+  memcpy(frestart[nlocal], buf, NREC * sizeof(double));
+  return NREC;
+}
+
+double FixTLSPHIntegrate::memory_usage()
+{
+  return frestart ? (double) nmax * NREC * sizeof(double) : 0.0;
 }

@@ -3,7 +3,8 @@
    Owns every per-atom quantity of the TLSPH method that must survive a time step:
    the reference configuration, the stress and plastic history, and the reference
    partner lists with their constant (between resets) bond data in double precision.
-   All of it moves with its atom across MPI ranks and is stored in restart files.
+   All of it moves with its atom across MPI ranks and is stored in restart files, with
+   the pair's energy tallies (plastic, viscous, hourglass work) of compute tlsph/energy.
 ------------------------------------------------------------------------- */
 
 #include "fix_tlsph_state.h"
@@ -12,8 +13,10 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "force.h"
 #include "memory.h"
 #include "modify.h"
+#include "pair_tlsph.h"
 #include "utils.h"
 
 #include <cstring>
@@ -21,11 +24,19 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int RESTART_VERSION = 4;    // layout of the per-atom restart record
+static constexpr int RESTART_VERSION = 5;    // layout of the global and per-atom records
+static constexpr int NGLOBAL = 7;            // global record: count, version, capacity,
+                                             // built, work (plastic, viscous, hourglass)
+
+static PairTLSPH *tlsph_pair(Force *force)
+{
+  return dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
+}
 
 FixTLSPHState::FixTLSPHState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), state(nullptr), npartner(nullptr), partner(nullptr), bond(nullptr),
-    jlocal(nullptr), maxpartner(1), built(0), volume_given(0.0), nmax(0)
+    jlocal(nullptr), maxpartner(1), built(0), volume_given(0.0), nmax(0), work_read(0),
+    work{}
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -74,6 +85,19 @@ void FixTLSPHState::init()
 {
   if (modify->get_fix_by_style("^tlsph/state$").size() > 1)
     error->all(FLERR, "Only one fix tlsph/state may be defined");
+  if (work_read) restore_work();
+}
+
+// the work tallies read from a restart file continue in the pair, all on rank 0
+void FixTLSPHState::restore_work()
+{
+  PairTLSPH *pair = tlsph_pair(force);
+  if (!pair) return;
+  const bool root = comm->me == 0;
+  pair->work_plastic = root ? work[0] : 0.0;
+  pair->work_viscous = root ? work[1] : 0.0;
+  pair->work_hourglass = root ? work[2] : 0.0;
+  work_read = 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -185,17 +209,27 @@ int FixTLSPHState::unpack_exchange(int nlocal, double *buf)
 }
 
 /* ----------------------------------------------------------------------
-   restart: global record = layout version, partner capacity, built flag;
-   per-atom record = length, then the same values as an exchange
+   restart: global record = value count, layout version, partner capacity, built flag,
+   the pair's work tallies summed over ranks; per-atom record = length, then the same
+   values as an exchange
 ------------------------------------------------------------------------- */
 
 void FixTLSPHState::write_restart(FILE *fp)
 {
+  double loc[3] = {0.0, 0.0, 0.0}, all[3];
+  PairTLSPH *pair = tlsph_pair(force);
+  if (pair) {
+    loc[0] = pair->work_plastic;
+    loc[1] = pair->work_viscous;
+    loc[2] = pair->work_hourglass;
+  }
+  MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0) {
-    double list[4] = {3.0, (double) RESTART_VERSION, (double) maxpartner, (double) built};
-    int size = 4 * sizeof(double);
+    double list[NGLOBAL] = {NGLOBAL - 1.0, (double) RESTART_VERSION, (double) maxpartner,
+                            (double) built, all[0], all[1], all[2]};
+    int size = NGLOBAL * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 4, fp);
+    fwrite(list, sizeof(double), NGLOBAL, fp);
   }
 }
 
@@ -203,13 +237,15 @@ void FixTLSPHState::restart(char *buf)
 {
   auto *list = (double *) buf;
   int version = static_cast<int>(list[1]);
-  if (static_cast<int>(list[0]) != 3 || version != RESTART_VERSION)
+  if (version != RESTART_VERSION || static_cast<int>(list[0]) != NGLOBAL - 1)
     error->all(FLERR,
                "Fix tlsph/state: restart file holds state layout version {}, this plugin "
                "reads version {}; rerun from the input with this plugin version",
                version, RESTART_VERSION);
   set_maxpartner(static_cast<int>(list[2]));
   built = static_cast<int>(list[3]);
+  for (int k = 0; k < 3; k++) work[k] = list[4 + k];
+  work_read = 1;
 }
 
 int FixTLSPHState::pack_restart(int i, double *buf)

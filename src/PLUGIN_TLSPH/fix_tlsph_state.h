@@ -1,6 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    TLSPH plugin: per-atom TLSPH state (reference configuration, stress history,
-   reference partners with their constant bond data). Migrates and restarts with atoms.
+   reference partners with their constant bond data). Migrates and restarts with atoms;
+   its restart record also carries the pair's energy tallies.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_TLSPH_STATE_H
@@ -74,6 +75,9 @@ class FixTLSPHState : public Fix {
 
  private:
   int nmax;
+  int work_read;      // 1 while work holds tallies from a restart file not yet restored
+  double work[3];     // plastic, viscous, hourglass work from the restart file
+  void restore_work();
   int pack_atom(int, double *);
   int unpack_atom(int, const double *);
   void update_maxexchange();

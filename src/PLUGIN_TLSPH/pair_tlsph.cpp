@@ -528,6 +528,7 @@ template <size_t... FL> constexpr auto PairTLSPH::eval_table(std::index_sequence
 void PairTLSPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  seed_hg = !state->built;    // a setup seeds the previous hourglass force of new bonds only
   if (!state->built) build_partners();
   else if (neighbor->ago == 0) resolve_partners();
   if (spacing_stale || neighbor->ago == 0) refresh_spacing();    // V0 or atom order changed
@@ -649,6 +650,9 @@ template <int FL> void PairTLSPH::eval()
   double dtmin = 1.0e300;
   std::vector<tagint> bad;
   std::vector<int> gone;
+  // this particle's bond separations and relative velocities, gathered once per step
+  constexpr bool PAIRWISE = FL & (VISC | HG | OUT);
+  std::vector<Vec3> sep(PAIRWISE ? state->maxpartner : 0), rel(sep.size());
   bigint nbroken = 0;
   if (FL & OUT) energy_elastic = 0.0;
 
@@ -669,8 +673,13 @@ template <int FL> void PairTLSPH::eval()
       const double *b = bd + p * NBOND;
       const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
       const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
+      const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
       F.noalias() += dx * g.transpose();
-      Fd.noalias() += (Vec3(v[j][0], v[j][1], v[j][2]) - vi) * g.transpose();
+      Fd.noalias() += dv * g.transpose();
+      if (PAIRWISE) {
+        sep[p] = dx;
+        rel[p] = dv;
+      }
       if (FL & (TRIP | FAIL)) {
         const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
         if (FL & TRIP)    // reset trigger: change of the pair separation
@@ -744,9 +753,8 @@ template <int FL> void PairTLSPH::eval()
       const double *b = bd + p * NBOND;
       const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
       Vec3 fij = A * g;    // Eq. 12, this side's term
-      if (FL & (VISC | HG | OUT)) {
-        const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
-        const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
+      if (PAIRWISE) {
+        const Vec3 &dx = sep[p], &dv = rel[p];
         const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
         const double r2 = dx.squaredNorm();
         if (FL & VISC) {
@@ -766,7 +774,8 @@ template <int FL> void PairTLSPH::eval()
           if (FL & OUT) {
             double *fho = state->bond[i] + p * NBOND + BCol::B_FH;
             if (advance) work_hourglass += 0.5 * dt * (Vec3(fho[0], fho[1], fho[2]) + fh).dot(dv);
-            for (int k = 0; k < 3; k++) fho[k] = fh[k];
+            if (advance || seed_hg)
+              for (int k = 0; k < 3; k++) fho[k] = fh[k];
           }
         }
         if (FL & OUT) {

@@ -62,6 +62,7 @@ class PairTLSPH : public Pair {
   std::vector<TLSPH::Material> mat;    // per type, 1-based
   class NeighList *list_build;         // occasional full list used to build partners
   int output_requested, nmax_out;
+  bool seed_hg;    // this force computation built the partners (B_FH not yet set)
   double dt_crit;
   bigint nbad_all;
   int maxwarn;

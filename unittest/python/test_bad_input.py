@@ -258,6 +258,8 @@ CASES = [
     case("restart_state_layout", "tlsph/state", None, ["layout version 99", "reads version"],
          script="state_layout"),
     case("restart_die_record", "tlsph/die", None, ["restart record version 7"], script="die_record"),
+    case("restart_integrate_record", "tlsph/integrate", None, ["record version 99", "reads version 1"],
+         script="integrate_record"),
     case("restart_die_other_mesh", "tlsph/die", None, ["restart file has a die with 8 faces", "has 2"],
          script="die_mesh"),
     case("restart_other_lammps", "restart file", None, ["Invalid flag in header section of restart file"],
@@ -303,11 +305,17 @@ def scripted(c, tmp_path):
     rst = tmp_path / "w.restart"
     stl = "plane.stl"
     if c["script"] == "state_layout":
-        # fix tlsph/state global record: int size 32, then 3, version 4, capacity, built
-        patch(rst, struct.pack("<i", 32) + struct.pack("<dd", 3.0, 4.0),
-              struct.pack("<i", 32) + struct.pack("<dd", 3.0, 99.0))
+        # fix tlsph/state global record: int size 56, then 6, version 5, capacity, built, 3 works
+        patch(rst, struct.pack("<i", 56) + struct.pack("<dd", 6.0, 5.0),
+              struct.pack("<i", 56) + struct.pack("<dd", 6.0, 99.0))
     elif c["script"] == "die_record":
-        patch(rst, struct.pack("<dd", 1.0, 8.0), struct.pack("<dd", 7.0, 8.0))
+        # fix tlsph/die global record: int size (15 + 2 x 8 faces) x 8, then version 2, 8 faces
+        patch(rst, struct.pack("<i", 248) + struct.pack("<dd", 2.0, 8.0),
+              struct.pack("<i", 248) + struct.pack("<dd", 7.0, 8.0))
+    elif c["script"] == "integrate_record":
+        # fix tlsph/integrate global record: int size 24, then version 1, no forces, no limit
+        patch(rst, struct.pack("<i", 24) + struct.pack("<ddd", 1.0, 0.0, 0.0),
+              struct.pack("<i", 24) + struct.pack("<ddd", 99.0, 0.0, 0.0))
     elif c["script"] == "die_mesh":
         stlgen.write_ascii(tmp_path / "coarse.stl", stlgen.plane(half=10.0, n=1, z=-0.5))
         stl = "coarse.stl"

@@ -8,6 +8,14 @@ plasticity (unrotated stress, plastic strain), displacement-triggered reference 
 (event count) and the energy terms of compute tlsph/energy. `restart 500 rst.*` writes
 the periodic files; the killed run is stopped with SIGKILL once two of them exist, and the
 continuation reads the newest one and runs `upto` the same final step.
+
+Forces that depend on velocity (die damping and sticking friction, artificial viscosity,
+the viscous hourglass form) were computed in the step with v(n+1/2); the continuation's
+setup would recompute them with v(n+1). fix tlsph/integrate writes the step's forces (and
+the CFL limit) to the restart file and kicks the first step after read_restart with them,
+so the continued run matches to round-off: LAMMPS's setup sorts the atoms, the summation
+order changes, and that alone grows to ~1e-12 in the worst column (3e-11 in this scene
+without the velocity-dependent forces). Before, the worst column differed by 9e-8.
 """
 import os
 import signal
@@ -127,20 +135,57 @@ def test_continued_run_keeps_all_state(runs):
     np.testing.assert_allclose(gb[9:11], ga[9:11], rtol=1e-6)    # kinetic and elastic energy
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "setup of the continued run recomputes the forces that depend on velocity (die damping, "
-    "the damping of sticking friction, artificial viscosity, the viscous hourglass form in "
-    "plastic flow) with v(n+1), where the uninterrupted run used v(n+1/2); measured 1.4e-9 "
-    "relative in x, 9e-8 in the worst column, after 1500-2000 steps (without those forces "
-    "the setup's round-off alone grows to ~1e-11)"))
 def test_continued_run_is_exact(runs):
-    worst = rel_diff(runs["a"], runs["b"])
-    assert max(worst.values()) <= 1e-12, {c: v for c, v in worst.items() if v > 1e-12}
+    # positions to 1e-12, every column to 1e-10 (measured: 1e-16 to 5e-12 depending on the
+    # restart step; 9e-8 before the stored forces); die force and stroke, kinetic and
+    # elastic energy to 1e-12
+    a, b, ga, gb = runs["a"], runs["b"], runs["ga"], runs["gb"]
+    worst = rel_diff(a, b)
+    assert max(worst[c] for c in ("x", "y", "z")) <= 1e-12, worst
+    assert max(worst.values()) <= 1e-10, {c: v for c, v in worst.items() if v > 1e-10}
+    np.testing.assert_allclose(gb[[0, 1, 3]], ga[[0, 1, 3]], rtol=1e-12)
+    np.testing.assert_allclose(gb[9:11], ga[9:11], rtol=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "compute tlsph/energy's plastic, viscous and hourglass work accumulate in the pair and are "
-    "not written to restart files: they start again from 0 after read_restart (the die's "
-    "contact work is restored), so the energy balance of a continued run does not close"))
 def test_continued_run_keeps_dissipated_work(runs):
-    np.testing.assert_allclose(runs["gb"][11:14], runs["ga"][11:14], rtol=1e-6)
+    # plastic, viscous and hourglass work continue from the restart file (fix tlsph/state);
+    # without it they start again from 0 (26 % short at the end)
+    ga, gb = runs["ga"], runs["gb"]
+    np.testing.assert_allclose(gb[11:14], ga[11:14], rtol=1e-10)
+
+
+def test_continued_run_tallies_are_exact(runs):
+    # the trapezoid rules of the hourglass and die work continue from the last step's forces
+    # (pair tlsph keeps the per-bond hourglass force through setup, fix tlsph/die writes its
+    # total force to the restart file): before, 3e-8 to 2e-7 and 6e-11 to 3e-10 relative
+    ga, gb = runs["ga"], runs["gb"]
+    np.testing.assert_allclose(gb[[2, 4, 13]], ga[[2, 4, 13]], rtol=1e-12)
+
+
+CFL_FULL = FULL.replace("fix int all tlsph/integrate", "fix int all tlsph/integrate cfl 0.3")
+CFL_CONTINUE = CONTINUE.replace("fix int all tlsph/integrate", "fix int all tlsph/integrate cfl 0.3")
+CFL_TIME = 'print "TIME $(f_int[1]:%.17g) $(f_int[2]:%.17g)"\n'
+
+
+def times_of(out):
+    """Time step and elapsed simulated time (fix tlsph/integrate) at the end."""
+    line = [l for l in out.splitlines() if l.startswith("TIME ")][-1]
+    return np.array([float(v) for v in line.split()[1:]])
+
+
+def test_continued_cfl_run_is_exact_on_2_ranks(tmp_path):
+    # the CFL limit of the step (from |v(n+1/2)|) is in the restart file too, so the
+    # continued run takes the same time steps; continued from rst.1500 of the run itself
+    ref, cut = tmp_path / "uninterrupted", tmp_path / "continued"
+    for d in (ref, cut):
+        d.mkdir()
+        stlgen.write_ascii(d / "plane.stl", stlgen.plane(half=30.0, n=1, z=0.0))
+    a_run = lmp(CFL_FULL + CFL_TIME, ref, np_ranks=2)
+    (cut / "rst.1500").write_bytes((ref / "rst.1500").read_bytes())
+    b_run = lmp(CFL_CONTINUE.format(file="rst.1500") + CFL_TIME, cut, np_ranks=2)
+    worst = rel_diff(read_dump(ref / "final.dump"), read_dump(cut / "final.dump"))
+    assert max(worst[c] for c in ("x", "y", "z")) <= 1e-12, worst
+    assert max(worst.values()) <= 1e-10, {c: v for c, v in worst.items() if v > 1e-10}
+    np.testing.assert_allclose(times_of(b_run.out), times_of(a_run.out), rtol=1e-14)
+    ga, gb = globals_of(a_run.out), globals_of(b_run.out)
+    assert gb[1] == pytest.approx(ga[1], rel=1e-13)    # die stroke
