@@ -110,6 +110,94 @@ def plot(case, d, out, res):
     plt.close(fig)
 
 
+SPEED_BOUND = 5.0      # a particle faster than 5 x the fastest die is flagged (stability)
+
+
+def ke_ie_after_contact(d, stroke, speed_bound=None):
+    """The quasi-static measure: max KE/IE over the rows from 5 % of the stroke after the
+    press first meets the billet (first row with a non-zero press force) to the end.
+    Returns (stroke at first contact, max KE/IE, stroke where it peaks). With speed_bound,
+    the rows where a particle is faster than the bound (a numerical blow-up, not the
+    press's doing) are left out."""
+    s, f = d["stroke_mm"], d["force_kN"]
+    hit = np.nonzero(np.abs(f) > 1e-9)[0]
+    s0 = float(s[hit[0]]) if len(hit) else 0.0
+    sel = s >= s0 + 0.05 * stroke
+    if speed_bound is not None and "max_speed" in d:
+        sel &= d["max_speed"] <= speed_bound
+    if not sel.any():
+        sel = np.ones(len(s), bool)
+    k = np.nonzero(sel)[0][np.argmax(d["ke_ie"][sel])]
+    return round(s0, 4), float(d["ke_ie"][k]), round(float(s[k]), 4)
+
+
+def stability(case, out, l0, d, frames, facts):
+    """Issue 8's stability numbers from the run's outputs: NaN/Inf anywhere (dump frames,
+    force-stroke rows, thermo), particles lost, det F <= 0 at the end, the largest die
+    overlap over every step (fix vector of f_DIE[13], printed by run_stroke.lmp; the die
+    maps' MaxPenetration as a cross-check) over l0, the largest particle speed over every
+    step against SPEED_BOUND x the die speed, and the energy balance: the dies' contact
+    work (sum of f_DIE[10], work done on the billet) against compute tlsph/energy's sum
+    (kinetic + elastic + plastic + viscous + hourglass)."""
+    log = (out / "log.lammps").read_text()
+    st = {}
+    for line in log.splitlines():
+        if line.startswith("FORGING STABILITY"):
+            w = line.split()[2:]
+            st = {w[i]: float(w[i + 1]) for i in range(0, len(w) - 1, 2)}
+    nonfinite_dump = any(not np.isfinite(fr[c]).all() for _, fr in frames for c in fr)
+    nonfinite_csv = any(not np.isfinite(v).all() for v in d.values())
+    low = log.lower()
+    nonfinite_log = any(w in low.split() for w in ("nan", "-nan", "inf", "-inf"))
+    _, last = frames[-1]
+    counts = [len(fr["id"]) for _, fr in frames]
+    created = facts["particles"] or counts[0]
+    J = last["detF"]
+    vmax = case.vars_for(l0)["vmax"]
+    vtp_pen = []
+    for die in case.DIES:
+        f = fg.last_vtp(out, die)
+        if f:
+            cells = fg.read_vtp(f)[2]
+            if "MaxPenetration" in cells:
+                vtp_pen.append(float(np.max(cells["MaxPenetration"])))
+    pen = st.get("overlap_max_mm")
+    work, esum = st.get("work_J"), st.get("energy_sum_J")
+    if work is None and "work_J" in d:
+        work, esum = float(d["work_J"][-1]), float(d["energy_sum_J"][-1])
+    # the first force-stroke row with a particle above the speed bound (a blow-up) and the
+    # energy balance on the row before it
+    first_blowup_mm, err_before = None, None
+    if "max_speed" in d:
+        fast = np.nonzero(d["max_speed"] > SPEED_BOUND * vmax)[0]
+        if len(fast):
+            first_blowup_mm = round(float(d["stroke_mm"][fast[0]]), 4)
+            k = fast[0] - 1
+            if k >= 0 and d["work_J"][k] > 0:
+                err_before = round(float((d["work_J"][k] - d["energy_sum_J"][k]) / d["work_J"][k]), 4)
+    s = dict(
+        nan_or_inf=bool(nonfinite_dump or nonfinite_csv or nonfinite_log),
+        particles_start=int(created), particles_end=int(counts[-1]),
+        particles_lost=int(created - counts[-1]), particles_min_over_frames=int(min(counts)),
+        detF_nonpositive_end=int(np.sum(J <= 0)), min_detF_end=float(np.min(J)),
+        max_detF_end=float(np.max(J)),
+        min_detF_over_rows=float(np.min(d["min_detF"])) if "min_detF" in d else None,
+        max_overlap_mm=pen, max_overlap_over_l0=(round(pen / l0, 4) if pen is not None else None),
+        max_overlap_vtp_mm=(max(vtp_pen) if vtp_pen else None),
+        contact_radius_over_l0=0.5 * case.PARAMS["Hp"],
+        max_particle_speed=st.get("speed_max"), speed_bound=SPEED_BOUND * vmax,
+        speed_ok=(st["speed_max"] <= SPEED_BOUND * vmax) if "speed_max" in st else None,
+        resets=int(d["resets"][-1]),
+        work_dies_J=work, energy_sum_J=esum,
+        energy_terms_J={k: st.get(f"{k}_J") for k in
+                        ("kinetic", "elastic", "plastic", "viscous", "hourglass")},
+        energy_balance_rel_error=(round((work - esum) / work, 4) if work else None),
+        first_speed_blowup_at_mm=first_blowup_mm,
+        energy_balance_rel_error_before_first_blowup=err_before,
+    )
+    return s
+
+
 def postprocess(case, out, res):
     info = json.loads((out / "run.json").read_text())
     l0 = case.RES[res]
@@ -134,6 +222,10 @@ def postprocess(case, out, res):
             w = line.split()
             done = dict(step=int(w[5]), stroke=float(w[7]), pct=float(w[13]))
     finite = all(np.isfinite(last[c]).all() for c in last)
+    stab = stability(case, out, l0, d, frames, facts)
+    cstart, keie_c, keie_c_at = ke_ie_after_contact(d, case.vars_for(l0)["stroke"])
+    _, keie_q, keie_q_at = ke_ie_after_contact(d, case.vars_for(l0)["stroke"],
+                                               SPEED_BOUND * case.vars_for(l0)["vmax"])
     summary = dict(
         case=case.NAME, title=case.TITLE, res=res, l0_mm=l0,
         particles=n, particles_created=facts["particles"], lost_particles=(facts["particles"] or n) - n,
@@ -152,8 +244,16 @@ def postprocess(case, out, res):
         max_plastic_strain=float(np.max(last["plastic_strain"])),
         max_abs_detF_minus_1=float(np.max(np.abs(last["detF"] - 1))),
         ke_ie_max_after_5pct=float(np.max(keie)), ke_ie_final=float(d["ke_ie"][-1]),
+        contact_start_mm=cstart, ke_ie_max_after_contact=keie_c,
+        ke_ie_max_after_contact_at_mm=keie_c_at,
+        ke_ie_max_after_contact_without_blowups=keie_q,
+        ke_ie_max_after_contact_without_blowups_at_mm=keie_q_at,
+        press_speed=case.vars_for(l0)["vmax"], press_ramp_mm=case.vars_for(l0).get("ramp"),
+        press_motion={k: case.vars_for(l0)[k] for k in ("vmax", "ramp", "v1", "s1", "ramp2")
+                      if k in case.vars_for(l0)},
         kinetic_J_final=float(d["kinetic_J"][-1]), internal_J_final=float(d["internal_J"][-1]),
         finite=bool(finite),
+        stability=stab,
         wall_time_s=info["wall_time_s"], loop_time_s=facts["loop_time_s"],
         die_generation_s=info["die_generation_s"],
         host=info["host"], mpi_ranks=info["mpi_ranks"], command=info["command"],
@@ -191,8 +291,9 @@ def main(argv=None):
     s = postprocess(case, out, a.res)
     keys = ["particles", "steps", "stroke_pct", "peak_force_kN", "resets", "die_fill_fraction",
             "flash_fraction", "max_plastic_strain", "max_abs_detF_minus_1",
-            "ke_ie_max_after_5pct", "wall_time_s"]
+            "ke_ie_max_after_contact", "wall_time_s"]
     print(f"\n{case.TITLE} ({a.res}): " + ", ".join(f"{k} {s[k]}" for k in keys))
+    print("stability: " + ", ".join(f"{k} {v}" for k, v in s["stability"].items()))
     print(f"output in {out}: {case.NAME}.dump, *.vtp, force_stroke.csv, force_stroke.png, summary.json")
 
 

@@ -23,11 +23,33 @@ BEGIN, END = "<!-- BEGIN GENERATED quick-runs (examples/forging/write_doc.py) --
     "<!-- END GENERATED quick-runs -->"
 
 
+def motion(s):
+    """The press motion of a run in words: speed and ramp, or slow stage, speed, ramps."""
+    m = s.get("press_motion") or {"vmax": s.get("press_speed", 0), "ramp": s.get("press_ramp_mm") or 0}
+    if "v1" in m and m["v1"] != m["vmax"]:
+        return (f"{m['v1']:g} m/s after {m['ramp']:g} mm, to {m['s1']:g} mm; "
+                f"{m['vmax']:g} m/s after {m['ramp2']:g} mm more")
+    return f"{m['vmax']:g} m/s after {m['ramp']:g} mm"
+
+
+def quiet(s):
+    """KE/IE without the rows of a numerical blow-up, where it differs."""
+    q = s.get("ke_ie_max_after_contact_without_blowups")
+    if q is None or abs(q - s.get("ke_ie_max_after_contact", q)) < 1e-12:
+        return ""
+    return f"; {100 * q:.2f} % without blow-up rows"
+
+
 def table(runs, res):
     rows = ["| case | l0 (mm) | particles | steps | stroke done | peak force (kN) | resets | "
-            "die fill | flash | max plastic strain | max abs(det F - 1) | max KE/IE after 5 % | "
-            "self-contact events | wall time (s), ranks, host |",
-            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+            "die fill | flash | max plastic strain | max abs(det F - 1) | press motion (uniform accelerations) | "
+            "max KE/IE from 5 % after contact | self-contact events | wall time (s), ranks, host |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|"]
+    stab = ["| case | NaN/Inf | particles lost (start -> end) | det F <= 0 at end | min det F at end | "
+            "max die overlap / l0 (step max over run) | max particle speed (bound) | "
+            "die work (J) | KE+elastic+plastic+viscous+hourglass (J) | balance error (W-E)/W | "
+            "first blow-up (speed > bound) at | balance error just before it |",
+            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     cmds = []
     for c in CASES:
         f = runs / f"{c}-{res}" / "summary.json"
@@ -41,8 +63,24 @@ def table(runs, res):
             f"{s['stroke_pct']:.0f} % ({s['stroke_mm']:.2f} mm) | {s['peak_force_kN']:.1f} | "
             f"{s['resets']} | {s['die_fill_fraction']:.3f} | {s['flash_fraction']:.3f} | "
             f"{s['max_plastic_strain']:.2f} | {s['max_abs_detF_minus_1']:.3f} | "
-            f"{100 * s['ke_ie_max_after_5pct']:.2f} % | {fold} | "
+            f"{motion(s)} | "
+            f"{100 * s.get('ke_ie_max_after_contact', s['ke_ie_max_after_5pct']):.2f} % "
+            f"(at {s.get('ke_ie_max_after_contact_at_mm', float('nan')):.2f} mm){quiet(s)} | {fold} | "
             f"{s['wall_time_s']:.0f}, {s['mpi_ranks']}, {s['host']} |")
+        st = s.get("stability")
+        if st:
+            fmt = lambda v, f: "n/a" if v is None else format(v, f)
+            stab.append(
+                f"| {c} | {'yes' if st['nan_or_inf'] else 'no'} | {st['particles_lost']} "
+                f"({st['particles_start']} -> {st['particles_end']}) | {st['detF_nonpositive_end']} | "
+                f"{st['min_detF_end']:.3f} | {fmt(st['max_overlap_over_l0'], '.3f')} | "
+                f"{fmt(st['max_particle_speed'], '.1f')} ({st['speed_bound']:g}) m/s | "
+                f"{fmt(st['work_dies_J'], '.1f')} | {fmt(st['energy_sum_J'], '.1f')} | "
+                f"{fmt(100 * st['energy_balance_rel_error'] if st['energy_balance_rel_error'] is not None else None, '.1f')} % | "
+                f"{'none' if st.get('first_speed_blowup_at_mm') is None else format(st['first_speed_blowup_at_mm'], '.2f') + ' mm'} | "
+                f"{'' if st.get('energy_balance_rel_error_before_first_blowup') is None else format(100 * st['energy_balance_rel_error_before_first_blowup'], '.1f') + ' %'} |")
+        else:
+            stab.append(f"| {c} | not measured (older run) | | | | | | | | | | |")
         cmds.append(f"# {c}: " + s["command"].replace(str(fg.ROOT), "$REPO"))
     pics = []
     img = fg.ROOT / "doc" / "img" / "forging"
@@ -53,7 +91,8 @@ def table(runs, res):
             p = img / f"{c}_{kind}.png"
             if p.exists():
                 pics.append(f"![{c}: {what}](img/forging/{p.name})")
-    return ("\n".join(rows) + "\n\nThe commands that produced them (`run_case.py` runs them; "
+    return ("\n".join(rows) + "\n\nStability (issue 8), from the same runs:\n\n"
+            + "\n".join(stab) + "\n\nThe commands that produced them (`run_case.py` runs them; "
             "`$REPO` is the repository root, wall time includes LAMMPS start-up, the "
             "partner build and output):\n\n```\n" + "\n".join(cmds) + "\n```\n\n"
             + "\n\n".join(pics) + "\n")

@@ -5,7 +5,8 @@ of its stroke at the coarse `test` resolution on 1 rank, through the same run_ca
 Checks per case: LAMMPS ran to the requested stroke without NaN and without losing
 particles; the press force builds up from zero while the die closes and is of the size a
 yield-stress estimate gives; every output file is written; the dump and the die maps
-load in OVITO with the documented properties.
+load in OVITO with the documented properties; the stability numbers of issue 8 (NaN, lost
+particles, det F, die overlap, particle speed, die work and energy) are in the summary.
 """
 import math
 import sys
@@ -17,8 +18,8 @@ from conftest import HOST, ROOT
 
 FORGING = ROOT / "examples" / "forging"
 sys.path.insert(0, str(FORGING))
-# percent of the stroke; the crank's upper die starts a particle radius above the billet
-STOP = {"pipe": 4.0, "yoke": 4.0, "fourarm": 4.0, "crank": 8.0}
+# percent of the stroke (every press die starts just at first contact)
+STOP = {"pipe": 4.0, "yoke": 4.0, "fourarm": 4.0, "crank": 4.0}
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +66,14 @@ def test_case_runs_the_first_percent_of_its_stroke(forging_run, name):
     assert 0.0 < s["max_plastic_strain"] < 1.5
     assert s["max_abs_detF_minus_1"] < 0.1
     assert 0.0 <= s["flash_fraction"] < 0.25 and 0.0 <= s["die_fill_fraction"] <= 1.0
+    # stability numbers (issue 8) are in the summary and sane this early in the stroke
+    st = s["stability"]
+    assert not st["nan_or_inf"] and st["particles_lost"] == 0 and st["detF_nonpositive_end"] == 0
+    assert 0.5 < st["min_detF_end"] <= 1.0 + 1e-6
+    assert 0.0 < st["max_overlap_over_l0"] < st["contact_radius_over_l0"]
+    assert st["max_overlap_vtp_mm"] <= st["max_overlap_mm"] * (1 + 1e-5)   # printed %.6g
+    assert st["speed_ok"] and st["max_particle_speed"] > 0
+    assert st["work_dies_J"] > 0 and st["energy_sum_J"] > 0
 
 
 @pytest.mark.parametrize("name", CASES)

@@ -12,6 +12,19 @@ The dies start closed on it (the billet fits the channel, so closing them does n
 it); then two cylindrical punches (diameter 11.8) move toward each other along x,
 11.5 mm each. The billet is upset along its axis, buckles in the hub and flows through the necks
 into the orthogonal arms. Paper Table 2: E 9 GPa, sigma_y 0.023 GPa at 1000 C.
+
+Quasi-static acceleration: each punch 6 m/s (12 m/s closing), reached by a uniform
+acceleration over the first 4 mm of its travel (RAMP); no mass scaling. Hot steel stores
+little energy: the billet upsets at about 2.5 kN per punch, so the internal energy grows
+by only ~5 J per mm of stroke while both billet halves slide toward the hub at the punch
+speed. At constant acceleration a both grow linearly with the travel, KE/IE ~ M a / (2 F),
+so the ramp keeps the ratio flat at about 1-2 % (quick run: at most 2.3 %) instead of the
+30 % that 8 m/s from a 0.5 mm ramp gave, except for a spike of 27 % at 4.8 mm that is not
+the punches' doing: right after the second reference reset some particles in the hub reach
+234 m/s (also on 1 MPI rank; doc/forging.md, reset blow-ups). KE/IE is measured as in
+doc/forging.md: the maximum of kinetic over internal (elastic + plastic) energy over the
+force-stroke rows from 5 % of the stroke after the press first touches the billet to the
+end (summary.json `ke_ie_max_after_contact`).
 """
 import numpy as np
 
@@ -29,7 +42,8 @@ OFFSET = 3.0                  # lateral arm offset along x (each side)
 RNECK, RARM, LARM = 4.0, 5.5, 20.0
 HALF = 40.0                   # die block half length (channel exits at x = +-HALF)
 STROKE = 11.5                 # travel of each punch
-SPEED = 8.0                   # each punch (m/s); closing speed 16 m/s
+SPEED = 6.0                   # each punch (m/s); closing speed 12 m/s
+RAMP = 4.0                    # uniform acceleration to SPEED over the first RAMP mm
 DIES = {"upper": "fixed", "lower": "fixed", "left": "press", "right": "press"}
 FILL_DIES = ["upper", "lower"]
 PRESS = "left"
@@ -56,7 +70,7 @@ def cavity(segments=64):
 
 def vars_for(l0):
     n = int(round(LB / l0))
-    return dict(l0=l0, RB=RB - 0.5 * l0 - 0.05, LB=n * l0, stroke=STROKE, vmax=SPEED)
+    return dict(l0=l0, RB=RB - 0.5 * l0 - 0.05, LB=n * l0, stroke=STROKE, vmax=SPEED, ramp=RAMP)
 
 
 def make_dies(outdir, l0):

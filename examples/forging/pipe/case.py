@@ -12,6 +12,14 @@ Dimensions (mm):
   stroke 11 mm                              -> bottom thickness 4 mm
 The part (the cup of height 25 with a 4 mm bottom) holds 4621 mm^3: the billet is 2 %
 larger, and what rises above the container rim at the end is counted as flash.
+
+Quasi-static acceleration: punch speed 20 m/s (a press does 0.01-1 m/s), reached by a
+uniform acceleration over the first 0.5 mm (RAMP); no mass scaling. The confined billet
+hardly moves as a body, so KE/IE stays below 3 % from 5 % of the stroke after contact on,
+and below 0.5 % from 2 mm except in the reset blow-ups (doc/forging.md) (target < 5 %).
+KE/IE is measured as in doc/forging.md: the maximum of kinetic over internal (elastic +
+plastic) energy over the force-stroke rows from 5 % of the stroke after the press first
+touches the billet to the end (summary.json `ke_ie_max_after_contact`).
 """
 import numpy as np
 
@@ -30,7 +38,8 @@ HB = 15.0                    # billet height
 STROKE = 11.0                # punch travel
 WALL, LP = 5.0, 40.0         # container wall/bottom thickness, punch length
 GAP = 0.05                   # clearance of the billet in the container
-SPEED = 20.0                 # punch speed (m/s), see README (quasi-static check)
+SPEED = 20.0                 # punch speed (m/s), see the docstring (quasi-static check)
+RAMP = 0.5                   # uniform acceleration to SPEED over the first RAMP mm
 PRESS = "punch"              # the die whose reaction is the press force
 DIES = {"container": "fixed", "punch": "press"}
 FILL_DIES = ["container"]    # dies whose cavity surface must fill
@@ -43,7 +52,7 @@ def vars_for(l0):
     """Index variables passed to the LAMMPS input (lattice-aligned billet)."""
     layers = int(round(HB / l0))
     return dict(l0=l0, RC=RC, HB=layers * l0, RB=RC - 0.5 * l0 - GAP, stroke=STROKE,
-                vmax=SPEED, gap=GAP)
+                vmax=SPEED, ramp=RAMP, gap=GAP)
 
 
 def make_dies(outdir, l0):

@@ -13,9 +13,24 @@ away from the cavity toward the flash. All walls have a 14 degree draft and 1.5 
 Upper and lower dies are symmetric about the parting plane; the flash lands are 2 mm apart
 when the dies are closed.
 
-Billet: rectangular block 44 x 18 x 9 mm (7128 mm^3; the preform part holds 6790 mm^3,
-the finish part 5660 mm^3), lengthwise along the part, resting on the lower die's lands; the lower die is
-fixed, the upper die comes down until the lands are 2 mm apart (stroke 7 mm).
+Billet: rectangular block 36 x 24 x 8 mm (6912 mm^3, as many particles carry at l0 0.8;
+the preform part holds 6790 mm^3, the finish part 5660 mm^3), lengthwise along the part
+and centred on it, resting on the lower die's lands; the lower die is fixed, the upper die
+comes down until the lands are 2 mm apart (stroke 6.1 mm). Nearly as wide as the legs (28
+mm) and 6 mm shorter than the part at each end, so that it can spread sideways into the
+legs and eyes and has room lengthwise inside the cavity. Billets tried at quick resolution
+(die fill, flash fraction): 44 x 18 x 9 at 20 m/s (0.37, 0.09; the material escaped
+lengthwise into the flash before the legs filled), 44 x 24 x 6.4 at 15 m/s (0.27, 0.14),
+this one (0.30, 0.13): the wider billets did not fill better at l0 0.8 (doc/forging.md).
+
+Quasi-static acceleration: press speed 20 m/s, reached by a uniform acceleration over the
+first 2 mm (RAMP), so that the die is still slow while the billet, bridging the lower
+cavity, is bent into it; no mass scaling. KE/IE is measured as in doc/forging.md: the
+maximum of kinetic over internal (elastic + plastic) energy over the force-stroke rows
+from 5 % of the stroke after the press first touches the billet to the end (summary.json
+`ke_ie_max_after_contact`). Quick run: at most 4.9 % (at 0.36 mm), and 5.9 % at a reset
+blow-up at 2.25 mm (doc/forging.md).
+
 The cavity surfaces and the lands are one surface per die (level set of the part's
 half-thickness field, cut out of a die block with manifold3d).
 """
@@ -30,12 +45,13 @@ PARAMS = fg.TABLE4["yoke"]
 RES = {"quick": 0.8, "paper": PARAMS["l0"], "test": 1.0}
 
 FLASH_GAP = 2.0                 # land separation with the dies closed
-BILLET = (44.0, 18.0, 9.0)      # length, width, thickness
+BILLET = (36.0, 24.0, 8.0)      # length, width, thickness
 SLOPE = 4.0                     # wall steepness dt/dn (14 degree draft)
 FILLET = 1.5                    # blend radius between features
 WEB_H, WEB_BLEND = 1.5, 4.0     # preform web half-thickness and smoothing radius
 LAND = (34.0, 24.0)             # half extent of the die blocks
-SPEED = 20.0
+SPEED = 20.0                    # press speed (m/s)
+RAMP = 2.0                      # uniform acceleration to SPEED over the first RAMP mm
 DIES = {"lower": "fixed", "upper": "press"}
 FILL_DIES = ["lower", "upper"]
 PRESS = "upper"
@@ -67,7 +83,7 @@ def part_solid(edge=0.5, preform=True):
 def vars_for(l0):
     nx, ny, nz = (int(round(b / l0)) for b in BILLET)
     return dict(l0=l0, LX=nx * l0, LY=ny * l0, HZ=nz * l0, gap=FLASH_GAP,
-                stroke=nz * l0 - FLASH_GAP + 0.1, vmax=SPEED)
+                stroke=nz * l0 - FLASH_GAP + 0.1, vmax=SPEED, ramp=RAMP)
 
 
 def make_dies(outdir, l0):
