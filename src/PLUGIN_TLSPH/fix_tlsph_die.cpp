@@ -24,6 +24,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_tlsph_state.h"
+#include "tlsph_args.h"
 #include "tlsph_contact.h"
 #include "input.h"
 #include "memory.h"
@@ -101,7 +102,9 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
     if (iarg + n >= narg)
       utils::missing_cmd_args(FLERR, std::string("fix tlsph/die ") + key, error);
   };
-  auto num = [&](int k) { return utils::numeric(FLERR, arg[k], false, lmp); };
+  int iarg = 4;
+  // the value at k of the keyword at iarg
+  auto num = [&](int k) { return TLSPH::arg_number(lmp, "fix tlsph/die", arg[iarg], arg[k]); };
   auto positive = [&](double value, const char *key) {
     if (!(value > 0.0)) error->all(FLERR, "Fix tlsph/die {} must be > 0, got {}", key, value);
     return value;
@@ -111,7 +114,6 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
     return value;
   };
 
-  int iarg = 4;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (key == "scale") {
@@ -133,7 +135,7 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
       if (motion != Motion::NONE)
         error->all(FLERR, "Fix tlsph/die: give only one of velocity and move");
       motion = key == "velocity" ? Motion::VELOCITY : Motion::MOVE;
-      for (int k = 0; k < 3; k++) parse_component(arg[iarg + 1 + k], comp[k]);
+      for (int k = 0; k < 3; k++) parse_component(key, arg[iarg + 1 + k], comp[k]);
       iarg += 4;
     } else if (key == "stroke") {
       need(iarg, 1, "stroke");
@@ -170,8 +172,10 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
       iarg += 2;
     } else if (key == "vtp") {
       need(iarg, 2, "vtp");
-      vtp_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (vtp_every <= 0) error->all(FLERR, "Fix tlsph/die vtp interval must be > 0");
+      const bigint every = TLSPH::arg_integer(lmp, "fix tlsph/die", "vtp", arg[iarg + 1]);
+      if (every <= 0 || every > MAXSMALLINT)
+        error->all(FLERR, "Fix tlsph/die vtp interval must be > 0");
+      vtp_every = every;
       vtp_prefix = arg[iarg + 2];
       iarg += 3;
     } else
@@ -188,12 +192,12 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
   load_mesh(scale, axis, angle, shift);
 }
 
-void FixTLSPHDie::parse_component(const char *word, Component &c)
+void FixTLSPHDie::parse_component(const std::string &key, const char *word, Component &c)
 {
   if (strncmp(word, "v_", 2) == 0)
     c.var = word + 2;
   else
-    c.value = utils::numeric(FLERR, word, false, lmp);
+    c.value = TLSPH::arg_number(lmp, "fix tlsph/die", key, word);
 }
 
 // rank 0 reads the file; every rank gets the mesh, placed: x = R(axis, angle) (scale X) + shift

@@ -91,7 +91,7 @@ class FixTLSPHDie : public Fix {
   std::vector<double> rad;    // contact distance R of each local particle, this step
 
   void parse_keywords(int, char **);
-  void parse_component(const char *, Component &);
+  void parse_component(const std::string &, const char *, Component &);
   void load_mesh(double, const TLSPH::Vec3 &, double, const TLSPH::Vec3 &);
   void advance_motion();
   TLSPH::Vec3 eval_components();

@@ -20,6 +20,7 @@
 #include "modify.h"
 #include "output.h"
 #include "pair_tlsph.h"
+#include "tlsph_args.h"
 #include "update.h"
 #include "utils.h"
 
@@ -40,11 +41,11 @@ FixTLSPHIntegrate::FixTLSPHIntegrate(LAMMPS *lmp, int narg, char **arg) :
   while (iarg < narg) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/integrate", error);
     if (strcmp(arg[iarg], "cfl") == 0) {
-      cfl = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      cfl = TLSPH::arg_number(lmp, "fix tlsph/integrate", "cfl", arg[iarg + 1]);
       if (cfl <= 0.0 || cfl > 1.0)
         error->all(FLERR, "Fix tlsph/integrate cfl must be in (0, 1], got {}", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "dtmax") == 0) {
-      dtmax = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      dtmax = TLSPH::arg_number(lmp, "fix tlsph/integrate", "dtmax", arg[iarg + 1]);
       if (dtmax <= 0.0)
         error->all(FLERR, "Fix tlsph/integrate dtmax must be > 0, got {}", arg[iarg + 1]);
     } else

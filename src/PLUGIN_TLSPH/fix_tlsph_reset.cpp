@@ -19,6 +19,7 @@
 #include "force.h"
 #include "modify.h"
 #include "pair_tlsph.h"
+#include "tlsph_args.h"
 #include "update.h"
 #include "utils.h"
 
@@ -38,14 +39,14 @@ FixTLSPHReset::FixTLSPHReset(LAMMPS *lmp, int narg, char **arg) :
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/reset", error);
     const std::string key = arg[iarg];
     if (key == "up") {
-      up = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      up = arg_number(lmp, "fix tlsph/reset", key, arg[iarg + 1]);
       if (up <= 0.0) error->all(FLERR, "Fix tlsph/reset up must be > 0, got {}", arg[iarg + 1]);
     } else if (key == "length") {
-      length = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      length = arg_number(lmp, "fix tlsph/reset", key, arg[iarg + 1]);
       if (length <= 0.0)
         error->all(FLERR, "Fix tlsph/reset length must be > 0, got {}", arg[iarg + 1]);
     } else if (key == "every") {
-      every = utils::bnumeric(FLERR, arg[iarg + 1], false, lmp);
+      every = arg_integer(lmp, "fix tlsph/reset", key, arg[iarg + 1]);
       if (every <= 0) error->all(FLERR, "Fix tlsph/reset every must be > 0, got {}", arg[iarg + 1]);
     } else if (key == "scope") {
       if (strcmp(arg[iarg + 1], "all") == 0) scope_all = true;

@@ -14,6 +14,7 @@
 
 #include "fix_tlsph_selfcontact.h"
 
+#include "tlsph_args.h"
 #include "tlsph_contact.h"
 
 #include "atom.h"
@@ -43,14 +44,12 @@ FixTLSPHSelfContact::FixTLSPHSelfContact(LAMMPS *lmp, int narg, char **arg) :
   while (iarg < narg) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/selfcontact", error);
     const std::string key = arg[iarg];
-    const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (key == "stiffness") Ec = value;
-    else if (key == "hertz") Hp = value;
-    else if (key == "radius") radius = value;
-    else if (key == "damping") damping = value;
-    else
+    double *dest = key == "stiffness" ? &Ec : key == "hertz" ? &Hp : key == "radius" ? &radius
+        : key == "damping" ? &damping : nullptr;
+    if (!dest)
       error->all(FLERR, "Unknown fix tlsph/selfcontact keyword '{}'; expected stiffness, "
                         "hertz, radius or damping", key);
+    const double value = *dest = TLSPH::arg_number(lmp, "fix tlsph/selfcontact", key, arg[iarg + 1]);
     if ((key == "damping" && value < 0.0) || (key != "damping" && !(value > 0.0)))
       error->all(FLERR, "Fix tlsph/selfcontact {} must be {} 0, got {}", key,
                  key == "damping" ? ">=" : ">", value);

@@ -17,6 +17,7 @@
 #include "memory.h"
 #include "modify.h"
 #include "pair_tlsph.h"
+#include "tlsph_args.h"
 #include "utils.h"
 
 #include <cstring>
@@ -24,9 +25,10 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int RESTART_VERSION = 5;    // layout of the global and per-atom records
-static constexpr int NGLOBAL = 7;            // global record: count, version, capacity,
-                                             // built, work (plastic, viscous, hourglass)
+static constexpr int RESTART_VERSION = 6;    // layout of the global and per-atom records
+static constexpr int NGLOBAL = 8;            // global record: count, version, capacity, built,
+                                             // work (plastic, viscous, hourglass, fracture)
+static constexpr int NWORK = NGLOBAL - 4;
 
 static PairTLSPH *tlsph_pair(Force *force)
 {
@@ -42,7 +44,7 @@ FixTLSPHState::FixTLSPHState(LAMMPS *lmp, int narg, char **arg) :
   while (iarg < narg) {
     if (strcmp(arg[iarg], "volume") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/state volume", error);
-      volume_given = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      volume_given = TLSPH::arg_number(lmp, "fix tlsph/state", "volume", arg[iarg + 1]);
       if (volume_given <= 0.0)
         error->all(FLERR, "Fix tlsph/state volume must be > 0, got {}", arg[iarg + 1]);
       iarg += 2;
@@ -97,6 +99,7 @@ void FixTLSPHState::restore_work()
   pair->work_plastic = root ? work[0] : 0.0;
   pair->work_viscous = root ? work[1] : 0.0;
   pair->work_hourglass = root ? work[2] : 0.0;
+  pair->work_fracture = root ? work[3] : 0.0;
   work_read = 0;
 }
 
@@ -216,17 +219,18 @@ int FixTLSPHState::unpack_exchange(int nlocal, double *buf)
 
 void FixTLSPHState::write_restart(FILE *fp)
 {
-  double loc[3] = {0.0, 0.0, 0.0}, all[3];
+  double loc[NWORK] = {0.0, 0.0, 0.0, 0.0}, all[NWORK];
   PairTLSPH *pair = tlsph_pair(force);
   if (pair) {
     loc[0] = pair->work_plastic;
     loc[1] = pair->work_viscous;
     loc[2] = pair->work_hourglass;
+    loc[3] = pair->work_fracture;
   }
-  MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(loc, all, NWORK, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0) {
     double list[NGLOBAL] = {NGLOBAL - 1.0, (double) RESTART_VERSION, (double) maxpartner,
-                            (double) built, all[0], all[1], all[2]};
+                            (double) built, all[0], all[1], all[2], all[3]};
     int size = NGLOBAL * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
     fwrite(list, sizeof(double), NGLOBAL, fp);
@@ -244,7 +248,7 @@ void FixTLSPHState::restart(char *buf)
                version, RESTART_VERSION);
   set_maxpartner(static_cast<int>(list[2]));
   built = static_cast<int>(list[3]);
-  for (int k = 0; k < 3; k++) work[k] = list[4 + k];
+  for (int k = 0; k < NWORK; k++) work[k] = list[4 + k];
   work_read = 1;
 }
 

@@ -76,7 +76,7 @@ class FixTLSPHState : public Fix {
  private:
   int nmax;
   int work_read;      // 1 while work holds tallies from a restart file not yet restored
-  double work[3];     // plastic, viscous, hourglass work from the restart file
+  double work[4];     // plastic, viscous, hourglass, fracture work from the restart file
   void restore_work();
   int pack_atom(int, double *);
   int unpack_atom(int, const double *);

@@ -23,6 +23,7 @@
 #include "update.h"
 #include "utils.h"
 
+#include "tlsph_args.h"
 #include "tlsph_effects.h"
 
 #include <algorithm>
@@ -39,9 +40,16 @@ using BCol = FixTLSPHState::BondColumn;
 static constexpr int NBOND = FixTLSPHState::NBOND;
 static constexpr double HG_PLASTIC_STRAIN = 1.0e-3;    // hourglass switches to its viscous form
 
+// stored elastic energy of a particle: EOS part over V_init plus J V0 s:s / 4G
+static inline double elastic_energy(const Material &m, const Mat3 &s, double J, double vol0,
+                                    double volinit)
+{
+  return volinit * eos_energy(m, J * vol0 / volinit) + J * vol0 * s.squaredNorm() / (4.0 * m.G);
+}
+
 PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     Pair(lmp), defgrad(nullptr), cauchy(nullptr), hgerror(nullptr), work_plastic(0.0),
-    work_viscous(0.0), work_hourglass(0.0), energy_elastic(0.0), state(nullptr),
+    work_viscous(0.0), work_hourglass(0.0), work_fracture(0.0), energy_elastic(0.0), state(nullptr),
     tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), output_requested(0),
     nmax_out(0), dt_crit(0.0), nbad_all(0), maxwarn(10), reset_up(0.0), reset_length(0.0),
     nmax_trip(0), spacing_stale(true)
@@ -79,7 +87,7 @@ void PairTLSPH::settings(int narg, char **arg)
         error->all(FLERR, "Pair tlsph kernel '{}' unknown; expected wendland, cubic or spiky",
                    arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "cut_factor") == 0) {
-      cut_factor = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      cut_factor = arg_number(lmp, "pair_style tlsph", "cut_factor", arg[iarg + 1]);
       if (cut_factor < 1.0)
         error->all(FLERR, "Pair tlsph cut_factor must be >= 1, got {}", arg[iarg + 1]);
     } else
@@ -116,7 +124,7 @@ void PairTLSPH::coeff(int narg, char **arg)
   Material m;
   auto num = [&](int k, const char *what) {
     if (k >= narg) error->all(FLERR, "Pair tlsph: missing value for {}", what);
-    return utils::numeric(FLERR, arg[k], false, lmp);
+    return arg_number(lmp, "pair_coeff tlsph", what, arg[k]);
   };
   bool have_rho = false, have_E = false, have_nu = false;
   int k = 2;
@@ -612,6 +620,16 @@ void PairTLSPH::break_bonds(int i, const std::vector<int> &gone)
   correct_gradients(i);
 }
 
+// energy i's broken bonds take with them: its stored energy e at det F = J before the
+// break minus the energy at the F of its remaining bonds (renormalised correction, Eq. 8)
+double PairTLSPH::fracture_energy(int i, const Mat3 &s, double J, double e) const
+{
+  Mat3 F;
+  if (!deformation(i, F)) return e;    // an inverted particle stores nothing (as in eval)
+  const double *st = state->state[i];
+  return e - elastic_energy(mat[atom->type[i]], s, F.determinant(), st[Col::VOL0], st[Col::VOLINIT]);
+}
+
 void PairTLSPH::set_reset_trigger(double up, double length)
 {
   reset_up = up;
@@ -731,8 +749,7 @@ template <int FL> void PairTLSPH::eval()
     const Mat3 sigma = R * (s - p_eos * Mat3::Identity()) * R.transpose();    // Eq. 19
     const Mat3 A = (vol0 * J) * sigma * Finv.transpose();                       // V_i P_i
     if ((FL & OUT) || eflag_either) {
-      const double e = st[i][Col::VOLINIT] * eos_energy(m, Jtot) +
-          J * vol0 * s.squaredNorm() / (4.0 * m.G);
+      const double e = elastic_energy(m, s, J, vol0, st[i][Col::VOLINIT]);
       if (FL & OUT) energy_elastic += e;
       if (eflag_global) eng_vdwl += e;
       if (eflag_atom) eatom[i] += e;
@@ -795,6 +812,8 @@ template <int FL> void PairTLSPH::eval()
     if ((FL & FAIL) && !gone.empty()) {    // the bonds act this step, then separate
       nbroken += gone.size();
       break_bonds(i, gone);
+      if (FL & OUT)
+        work_fracture += fracture_energy(i, s, J, elastic_energy(m, s, J, vol0, st[i][Col::VOLINIT]));
     }
     if (FL & OUT) {
       mat_to9(F, defgrad[i]);

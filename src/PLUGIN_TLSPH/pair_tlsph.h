@@ -42,8 +42,9 @@ class PairTLSPH : public Pair {
   double **defgrad;     // F since the last reference build, row-major (9)
   double **cauchy;      // Cauchy stress xx yy zz xy xz yz (6)
   double *hgerror;      // hourglass error: sum_j W |F_i X_ij - x_ij| / |X_ij| / sum_j W
-  // global energy tallies (kept while output is requested): plastic, viscous, hourglass work
-  double work_plastic, work_viscous, work_hourglass;
+  // global energy tallies (kept while output is requested): plastic, viscous, hourglass
+  // work, and the fracture work: the stored energy the broken bonds took with them
+  double work_plastic, work_viscous, work_hourglass, work_fracture;
   double energy_elastic;    // stored elastic energy of this rank's particles, last step
   double stable_dt() const { return dt_crit; }    // this rank's CFL limit l0/(c + |v|)
   bigint nbad_total() const { return nbad_all; }
@@ -73,6 +74,7 @@ class PairTLSPH : public Pair {
   template <int FL> void eval();
   template <size_t... FL> static constexpr auto eval_table(std::index_sequence<FL...>);
   void break_bonds(int i, const std::vector<int> &gone);
+  double fracture_energy(int i, const TLSPH::Mat3 &s, double J, double e) const;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   void resolve_partners();

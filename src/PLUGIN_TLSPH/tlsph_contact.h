@@ -1,8 +1,12 @@
 /* -*- c++ -*- ----------------------------------------------------------
    TLSPH plugin: the contact law shared by fix tlsph/die and fix tlsph/selfcontact.
    Hertz-type penalty with MACHDYN's constant (Manson 2019 Table 4: E_c, H_p):
-     f(delta) = 16/15 E_c sqrt(R) delta^(3/2),  k = df/d(delta) = 8/5 E_c sqrt(R delta)
-   plus an optional damping term -2 zeta sqrt(m k) v_n (f >= 0: contact never pulls).
+     f_H(delta) = 16/15 E_c sqrt(R) delta^(3/2)
+   Hertz's law assumes delta << R. Beyond delta_s = R/5 (0.1 l0 at H_p = 1) the penalty
+   stiffens so that a fast impact cannot push a particle deep into the surface:
+     f(delta) = f_H(delta) (1 + ((delta - delta_s) / delta_s)^2),  delta > delta_s
+   (continuous with its slope at delta_s, twice f_H at 2 delta_s); k = df/d(delta).
+   Plus an optional damping term -2 zeta sqrt(m k) v_n (f >= 0: contact never pulls).
 ------------------------------------------------------------------------- */
 #ifndef TLSPH_CONTACT_H
 #define TLSPH_CONTACT_H
@@ -12,16 +16,35 @@
 
 namespace TLSPH {
 
-// contact stiffness at overlap delta for contact radius R
+constexpr double CONTACT_STIFFEN = 0.2;    // delta_s / R
+constexpr double CONTACT_GAIN = 3.0;       // f / f_H = 1 + 3 x^2, x = delta / delta_s - 1
+
+// Hertz's force f_H, without the stiffening
+inline double hertz_plain(double Ec, double R, double delta)
+{
+  return 16.0 / 15.0 * Ec * std::sqrt(R) * delta * std::sqrt(delta);
+}
+
+// elastic normal force f at overlap delta for contact radius R
+inline double hertz_elastic(double Ec, double R, double delta)
+{
+  const double x = std::max(delta / (CONTACT_STIFFEN * R) - 1.0, 0.0);
+  return hertz_plain(Ec, R, delta) * (1.0 + CONTACT_GAIN * x * x);
+}
+
+// contact stiffness k = df/d(delta)
 inline double hertz_stiffness(double Ec, double R, double delta)
 {
-  return 1.6 * Ec * std::sqrt(R * delta);
+  const double k_h = 1.6 * Ec * std::sqrt(R * delta), ds = CONTACT_STIFFEN * R;
+  if (delta <= ds) return k_h;
+  const double x = (delta - ds) / ds;
+  return k_h * (1.0 + CONTACT_GAIN * x * x) + hertz_plain(Ec, R, delta) * 2.0 * CONTACT_GAIN * x / ds;
 }
 
 // normal force for overlap delta, approach speed vn (positive when separating), mass m
 inline double hertz_force(double Ec, double R, double delta, double zeta, double m, double vn)
 {
-  const double f_el = 16.0 / 15.0 * Ec * std::sqrt(R) * delta * std::sqrt(delta);
+  const double f_el = hertz_elastic(Ec, R, delta);
   const double f_d = zeta > 0.0 ? -2.0 * zeta * std::sqrt(m * hertz_stiffness(Ec, R, delta)) * vn : 0.0;
   return std::max(f_el + f_d, 0.0);
 }

@@ -6,11 +6,10 @@ naming the style and the expected words. The cases cover argument counts and typ
 nonphysical parameters, contradictory options, missing or malformed STL files and
 restart files from another layout version or another LAMMPS version.
 
-One exception is documented in the catalogue: an argument of the wrong type (text where a
-number is expected) is rejected by LAMMPS's own parser (utils::numeric), whose ERROR line
-names the source file (src/PLUGIN_TLSPH/<style>.cpp) and the offending word but not the
-style; the "Last input line:" LAMMPS prints with it names the command. Those cases are
-flagged type_error and check the style in that line (the summary counts them apart).
+An argument of the wrong type (text where a number is expected) goes through the plugin's
+one argument parser (src/PLUGIN_TLSPH/tlsph_args.h), whose ERROR line names the style and
+the keyword: "<style> <keyword>: expected a number, got 'abc'". Those cases are flagged
+number and the summary counts them.
 
 The last test checks the catalogue size (>= 40) and writes build/stability/bad_input.json
 with the size and the pass count. test_errors.py holds the first catalogue (issue 2); this
@@ -90,9 +89,9 @@ STL = {
 }
 
 
-def case(name, style, changes, words, stl=None, type_error=False, script=None):
+def case(name, style, changes, words, stl=None, number=False, script=None):
     return dict(name=name, style=style, changes=changes, words=words, stl=stl,
-                type_error=type_error, script=script)
+                number=number, script=script)
 
 
 PAIR = r"pair(_style|_coeff)? tlsph"
@@ -101,9 +100,12 @@ CASES = [
     case("ps_kernel_no_value", PAIR, dict(pstyle="tlsph kernel"), ["missing argument"]),
     case("ps_unknown_kw", PAIR, dict(pstyle="tlsph smoothing 2"), ["'smoothing'"]),
     case("ps_cut_factor_text", "pair_style tlsph", dict(pstyle="tlsph cut_factor abc"),
-         ["floating point", "'abc'"], type_error=True),
-    case("pc_E_text", "pair_coeff", dict(coeff="1 1 rho0 7.7e-6 E stiff nu 0.3"),
-         ["floating point", "'stiff'"], type_error=True),
+         ["cut_factor: expected a number, got 'abc'"], number=True),
+    case("pc_E_text", PAIR, dict(coeff="1 1 rho0 7.7e-6 E stiff nu 0.3"),
+         ["E: expected a number, got 'stiff'"], number=True),
+    case("pc_j2_text", PAIR,
+         dict(coeff=f"1 1 {STEEL} strength j2 0.5 hard"),
+         ["strength j2 H: expected a number, got 'hard'"], number=True),
     case("pc_rho0_no_value", PAIR, dict(coeff="1 1 E 210 nu 0.3 rho0"), ["missing value for rho0"]),
     case("pc_no_nu", PAIR, dict(coeff="1 1 rho0 7.7e-6 E 210"), ["rho0, E and nu"]),
     case("pc_nu_minus_one", PAIR, dict(coeff="1 1 rho0 7.7e-6 E 210 nu -1"), ["nu must be in"]),
@@ -137,11 +139,14 @@ CASES = [
          ["volume must be > 0"]),
     case("state_volume_no_value", "tlsph/state", dict(state="fix state all tlsph/state volume"),
          ["missing argument"]),
-    case("state_volume_text", "tlsph/state", dict(state="fix state all tlsph/state volume big"),
-         ["floating point", "'big'"], type_error=True),
+    case("state_volume_text", "tlsph/state",
+         dict(state="fix state all tlsph/state volume big"), ["volume: expected a number, got 'big'"],
+         number=True),
     # ---- fix tlsph/integrate
     case("integ_cfl_zero", "tlsph/integrate", dict(integ="cfl 0"), ["cfl must be in (0, 1]"]),
     case("integ_cfl_no_value", "tlsph/integrate", dict(integ="cfl"), ["missing argument"]),
+    case("integ_cfl_text", "tlsph/integrate", dict(integ="cfl fast"),
+         ["cfl: expected a number, got 'fast'"], number=True),
     case("integ_dtmax_negative", "tlsph/integrate", dict(integ="cfl 0.3 dtmax -1"),
          ["dtmax must be > 0"]),
     case("integ_cfl_without_pair", "tlsph/integrate", dict(integ="cfl 0.3", **ZERO),
@@ -152,7 +157,11 @@ CASES = [
     case("reset_up_no_value", "tlsph/reset", dict(extra="fix r all tlsph/reset up"),
          ["missing argument"]),
     case("reset_every_text", "tlsph/reset", dict(extra="fix r all tlsph/reset every often"),
-         ["integer", "'often'"], type_error=True),
+         ["every: expected an integer, got 'often'"], number=True),
+    case("reset_every_fraction", "tlsph/reset", dict(extra="fix r all tlsph/reset every 2.5"),
+         ["every: expected an integer, got '2.5'"], number=True),
+    case("reset_up_text", "tlsph/reset", dict(extra="fix r all tlsph/reset up far"),
+         ["up: expected a number, got 'far'"], number=True),
     case("reset_two", "tlsph/reset",
          dict(extra="fix r1 all tlsph/reset up 0.3\nfix r2 all tlsph/reset up 0.5"),
          ["Only one fix tlsph/reset"]),
@@ -166,6 +175,14 @@ CASES = [
          ["stiffness must be > 0"], stl="good"),
     case("die_stiffness_no_value", "tlsph/die",
          dict(extra="fix die all tlsph/die plane.stl stiffness"), ["missing argument"], stl="good"),
+    case("die_stiffness_text", "tlsph/die", dict(extra=DIE + "stiffness hard"),
+         ["stiffness: expected a number, got 'hard'"], stl="good", number=True),
+    case("die_translate_text", "tlsph/die", dict(extra=DIE + "translate 0 zero 0"),
+         ["translate: expected a number, got 'zero'"], stl="good", number=True),
+    case("die_velocity_text", "tlsph/die", dict(extra=DIE + "velocity 0 0 down"),
+         ["velocity: expected a number, got 'down'"], stl="good", number=True),
+    case("die_vtp_text", "tlsph/die", dict(extra=DIE + "vtp ten map"),
+         ["vtp: expected an integer, got 'ten'"], stl="good", number=True),
     case("die_unknown_kw", "tlsph/die", dict(extra=DIE + "colour red"), ["'colour'"], stl="good"),
     case("die_rotate_too_few", "tlsph/die", dict(extra=DIE + "rotate 0 0 1"),
          ["missing argument"], stl="good"),
@@ -230,6 +247,8 @@ CASES = [
          ["hertz must be > 0"]),
     case("sc_damping_negative", "tlsph/selfcontact", dict(extra=SC + "stiffness 80 damping -1"),
          ["damping must be >= 0"]),
+    case("sc_stiffness_text", "tlsph/selfcontact", dict(extra=SC + "stiffness soft"),
+         ["stiffness: expected a number, got 'soft'"], number=True),
     case("sc_odd_args", "tlsph/selfcontact", dict(extra=SC + "stiffness"), ["missing argument"]),
     case("sc_radius_too_large", "tlsph/selfcontact", dict(extra=SC + "stiffness 80 radius 5"),
          ["contact distance", "exceeds"]),
@@ -305,9 +324,9 @@ def scripted(c, tmp_path):
     rst = tmp_path / "w.restart"
     stl = "plane.stl"
     if c["script"] == "state_layout":
-        # fix tlsph/state global record: int size 56, then 6, version 5, capacity, built, 3 works
-        patch(rst, struct.pack("<i", 56) + struct.pack("<dd", 6.0, 5.0),
-              struct.pack("<i", 56) + struct.pack("<dd", 6.0, 99.0))
+        # fix tlsph/state global record: int size 64, then 7, version 6, capacity, built, 4 works
+        patch(rst, struct.pack("<i", 64) + struct.pack("<dd", 7.0, 6.0),
+              struct.pack("<i", 64) + struct.pack("<dd", 7.0, 99.0))
     elif c["script"] == "die_record":
         # fix tlsph/die global record: int size (15 + 2 x 8 faces) x 8, then version 2, 8 faces
         patch(rst, struct.pack("<i", 248) + struct.pack("<dd", 2.0, 8.0),
@@ -325,10 +344,6 @@ def scripted(c, tmp_path):
 HOST_VERSIONS = {"pypi": 20250722, "debian": 20250204}
 
 
-def last_input_line(out):
-    return [l for l in out.splitlines() if l.startswith("Last input line")]
-
-
 @pytest.mark.parametrize("c", CASES, ids=[c["name"] for c in CASES])
 def test_bad_input_stops_cleanly(tmp_path, c):
     RESULTS[c["name"]] = False
@@ -344,8 +359,7 @@ def test_bad_input_stops_cleanly(tmp_path, c):
     errors = run.errors()
     assert errors, run.out[-2000:]
     err = " ".join(errors)
-    named = " ".join(last_input_line(run.out)) if c["type_error"] else err
-    assert re.search(c["style"], named, re.IGNORECASE), f"{c['style']!r} not in {named!r}"
+    assert re.search(c["style"], err, re.IGNORECASE), f"{c['style']!r} not in {err!r}"
     if os.environ.get("TLSPH_SHOW_ERRORS"):
         print(f"\n{c['name']}: rc {run.rc}: {err}")
     for w in c["words"]:
@@ -372,7 +386,7 @@ def test_catalogue_size_and_summary():
     out.mkdir(parents=True, exist_ok=True)
     summary = dict(host=os.environ.get("TLSPH_HOST", "pypi"), size=len(CASES), run=len(RESULTS),
                    passed=passed, failed=sorted(k for k, v in RESULTS.items() if not v),
-                   type_errors_named_in_last_input_line=sum(c["type_error"] for c in CASES),
+                   number_cases=sum(c["number"] for c in CASES),
                    also_in_test_errors=len(test_errors.CASES),
                    styles=len(styles))
     (out / f"bad_input.{summary['host']}.json").write_text(json.dumps(summary, indent=1))

@@ -7,13 +7,18 @@ hourglass 0, viscosity q1 0). Each reports: NaN/Inf, particles lost, particles w
 <= 0 (the pair's log warnings), the largest die penetration relative to l0, the largest
 particle speed against a stated bound, and the energy balance
 
-    external work = kinetic + elastic + plastic + viscous + hourglass work
+    external work = kinetic + elastic + plastic + viscous + hourglass + fracture work
 
 (compute tlsph/energy; external work = the die's contact work f_die[10] or the work of the
-prescribed boundary motion), as the mismatch relative to the largest energy term. The
-contact energy of the Hertz law and the friction dissipation are not tallied by fix
-tlsph/die (doc/fix_tlsph_die.rst); the cases that count the balance (closed) have none of
-them at the end of the run, the others report the mismatch without asserting it.
+prescribed boundary motion), as the mismatch relative to the largest energy term; the
+fracture work is compute tlsph/energy column 7 (the stored energy broken bonds take with
+them, in its sum column 6). The contact energy of the Hertz law and the friction
+dissipation are not tallied by fix tlsph/die (doc/fix_tlsph_die.rst); the cases that count
+the balance (closed) have none of them at the end of the run, the others report the
+mismatch without asserting it. Each case also reports the largest hourglass error (compute
+tlsph/hgerror, every step) and, where it uses resets, how many there were and where (the
+per-particle reset count of fix tlsph/state at the end: min, max, mean, and the box of the
+particles with the most).
 
 CI runs short versions on 1 rank. TLSPH_STABILITY_FULL=1 (make stability) runs the long
 versions (the vibration for 100k steps) on 1 and 2 ranks. Every run writes its numbers to
@@ -41,7 +46,10 @@ ENERGY = """
 compute en all tlsph/energy
 variable vmag atom sqrt(vx*vx+vy*vy+vz*vz)
 compute vmax all reduce max v_vmag
-thermo_style custom step time atoms c_en[1] c_en[2] c_en[3] c_en[4] c_en[5] c_en[6] c_vmax {extra}
+compute hg all tlsph/hgerror
+compute hgmax all reduce max c_hg
+fix hgmax all ave/time 1 1 1 c_hgmax file hg.txt
+thermo_style custom step time atoms c_en[1] c_en[2] c_en[3] c_en[4] c_en[5] c_en[6] c_en[7] c_vmax {extra}
 thermo_modify format float %.15g lost warn
 """
 
@@ -49,7 +57,9 @@ thermo_modify format float %.15g lost warn
 def impact(full, Ec=80):
     # a 4 x 4 x 10 steel bar at 300 m/s onto a rigid plane (E_c 80 GPa, the paper's value,
     # or 200), J2 plasticity, viscosity and hourglass control; it rebounds, so the contact
-    # is empty at the end
+    # is empty at the end. The largest overlap (bound 0.2 l0) is set by the contact law's
+    # stiffening beyond R/5 = 0.1 l0 (tlsph_contact.h): 0.186 l0 at E_c 80 (0.257 with
+    # the plain Hertz law, independent of the time step), 0.151 at 200 (0.171)
     steps = 3000 if full else 1200
     s = header(box="-4 8 -4 8 -2 40", region="0 3 0 3 0 9", boundary="f f f",
                coeff=J2 + " skr 2.01 viscosity 0.6 0 hourglass 10") + f"""
@@ -85,7 +95,7 @@ variable power equal "5*f_fb[3] - 5*f_ft[3]"
 fix wext all ave/time 1 1 1 v_power file power.txt
 """ + ENERGY.format(extra="v_power c_dmax") + f"thermo 20\nrun {steps}\n" + \
         "write_dump all custom final.dump id z modify format float %.15g\n"
-    return s, dict(vbound=50.0, closed=False, external="power", separation=True)
+    return s, dict(vbound=50.0, closed=True, external="power", separation=True)
 
 
 def vibration(full):
@@ -133,7 +143,8 @@ timestep 5e-5
 variable pen equal "f_low[13]*(f_low[13]>f_top[13]) + f_top[13]*(f_top[13]>=f_low[13])"
 fix pen all ave/time 1 1 1 v_pen file pen.txt
 variable wdie equal f_low[10]+f_top[10]
-""" + ENERGY.format(extra="v_wdie f_reset[1] f_reset[2]") + f"thermo 20\nrun {steps}\n"
+""" + ENERGY.format(extra="v_wdie f_reset[1] f_reset[2]") + f"thermo 20\nrun {steps}\n" + \
+        "write_dump all custom resets.dump id x y z f_state[24] modify format float %.15g\n"
     return s, dict(vbound=50.0, closed=False, external="v_wdie", stl=True, resets=True)
 
 
@@ -171,19 +182,30 @@ def measure(name, run, opts):
     res["energy"] = dict(initial=float(e0), final=float(e[-1]), external_work=float(wext),
                          kinetic=float(th["c_en[1]"][-1]), elastic=float(th["c_en[2]"][-1]),
                          plastic=float(th["c_en[3]"][-1]), viscous=float(th["c_en[4]"][-1]),
-                         hourglass=float(th["c_en[5]"][-1]),
+                         hourglass=float(th["c_en[5]"][-1]), fracture=float(th["c_en[7]"][-1]),
                          mismatch=float((e[-1] - e0 - wext) / scale), closed=opts["closed"])
     if "angmom" in opts:
         L = th[opts["angmom"]]
         res["angmom_drift"] = float(np.abs(L - L[0]).max() / abs(L[0]))
+    res["hgerror_max"] = float(np.loadtxt(run.cwd / "hg.txt")[:, 1].max())
     if opts.get("resets"):
         res["resets"] = int(th["f_reset[1]"][-1])
         res["last_reset_step"] = int(th["f_reset[2]"][-1])
+        res["resets_per_particle"] = reset_counts(read_dump(run.cwd / "resets.dump"))
     if opts.get("separation"):
         res["max_damage"] = float(th["c_dmax"][-1])
         z = np.sort(read_dump(run.cwd / "final.dump")["z"])
         res["largest_gap_l0"] = float(np.diff(z).max())    # between two z layers, l0 = 1
     return res
+
+
+def reset_counts(d):
+    # per-particle reset counts (fix tlsph/state column 24) and where the most were
+    n = d["f_state[24]"]
+    most = n == n.max()
+    where = None if n.max() == 0 else " ".join(
+        f"{c} {d[c][most].min():.3g}..{d[c][most].max():.3g}" for c in ("x", "y", "z"))
+    return dict(min=int(n.min()), max=int(n.max()), mean=float(n.mean()), most_at=where)
 
 
 def save(key, res):
@@ -194,14 +216,8 @@ def save(key, res):
     path.write_text(json.dumps(data, indent=1, sort_keys=True))
 
 
-KNOWN = {"impact_300ms": "at the paper's E_c = 80 GPa a 300 m/s impact overlaps the die by "
-                         "0.26 l0 (> 0.2 l0); with E_c = 200 GPa it stays below (0.17 l0)"}
-NAMES = [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=KNOWN[n])) if n in KNOWN
-         else n for n in CASES]
-
-
 @pytest.mark.parametrize("np_ranks", RANKS)
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", list(CASES))
 def test_hard_case(tmp_path, name, np_ranks):
     script, opts = CASES[name](FULL)
     if opts.get("stl"):
@@ -225,3 +241,33 @@ def test_hard_case(tmp_path, name, np_ranks):
         assert res["largest_gap_l0"] > 2.01, res    # separated: no bond spans the gap (skr 2.01)
     if opts["closed"]:
         assert abs(res["energy"]["mismatch"]) < 0.02, res["energy"]
+
+
+
+def test_fracture_work_continues_across_restart(tmp_path):
+    # the tension bar's fracture work (compute tlsph/energy column 7) is written to the
+    # restart file by fix tlsph/state and continued: a run continued from step 1000 (after
+    # the separation) ends with the tallies of the uninterrupted 1200-step run
+    script, _ = tension(False)
+    tail = "run 5000\n"
+    head = script[:script.index(tail)].replace("thermo 20", "thermo 100")
+    full = lmp(head + "restart 1000 rst.*\nrun 1200\n", tmp_path / "full")
+    cont = f"""
+read_restart {tmp_path / "full" / "rst.1000"}
+neighbor 0.3 bin
+comm_modify vel yes
+fix state all tlsph/state
+fix ft top setforce 0 0 0
+fix fb bot setforce 0 0 0
+fix int all tlsph/integrate
+compute en all tlsph/energy
+thermo_style custom step c_en[1] c_en[2] c_en[3] c_en[4] c_en[5] c_en[6] c_en[7]
+thermo_modify format float %.15g
+thermo 100
+run 1200 upto
+"""
+    part = lmp(cont, tmp_path / "cont")
+    a, b = full.thermo(), part.thermo()
+    assert a["c_en[7]"][-1] < -0.01    # the bar separated: bonds broke before step 1000
+    for k in (3, 4, 7):
+        assert b[f"c_en[{k}]"][-1] == pytest.approx(a[f"c_en[{k}]"][-1], rel=1e-9), k
