@@ -59,6 +59,8 @@ class Scene:
     knobs = {}
     combos = []
     error_label = ""
+    reading = ""
+    base_label = "baseline"
 
     def runs(self):
         """(code, label, params) of every run: baseline, one knob at a time, combinations."""
@@ -118,6 +120,16 @@ class Bar(Scene):
                  cfl=[0.1, 0.3, 0.6, 0.9], Hg=[0.0, 10.0, 30.0], q1=[0.0, 0.6, 1.2],
                  kernel=["wendland", "cubic", "spiky"])
     machdyn_knobs = ("l0", "skr", "cfl", "Hg", "q1")
+    reading = (
+        "Axial elastic waves are the easy case for SPH: every plugin setting lands within a "
+        "fraction of a percent, and the error falls with the particle spacing. Viscosity, "
+        "hourglass control and the kernel hardly matter; the time-step factor can be doubled "
+        "from 0.3 to 0.6 for free, while 0.9 costs accuracy. MACHDYN runs the same particles; "
+        "its time-step factor multiplies its own stability estimate, which allows larger steps "
+        "than the plugin's l0 / (c0 + |v|), so equal factors are not equal steps: MACHDYN "
+        "stops with an error or loses the oscillation from 0.6 on, and its q1 1.2 gives no "
+        "clean period. The signed column shows the plugin's period slightly long and "
+        "MACHDYN's slightly short.")
     combos = [("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)),
               ("q1=0 Hg=0 l0=0.5", dict(q1=0.0, Hg=0.0, l0=0.5))]
 
@@ -184,7 +196,7 @@ timestep {0.1 * p['cfl'] * l0 / 6000.0}
     def error(self, rundir, p):
         d = np.loadtxt(rundir / "hist.txt", comments="#")
         T = period_from(d[:, 0], d[:, 1] - d[0, 1])
-        return abs(T / self.t_exact() - 1.0), dict(period=T)
+        return abs(T / self.t_exact() - 1.0), dict(period=T, signed=T / self.t_exact() - 1.0)
 
     def work(self, p):
         return dict(stroke_mm=None)
@@ -199,6 +211,16 @@ class Plate(Scene):
     knobs = dict(ny=[6, 9, 12, 16], skr=[1.5, 2.01, 2.5, 3.0], cfl=[0.1, 0.3, 0.6],
                  Hg=[0.0, 10.0, 30.0], q1=[0.0, 0.6, 1.2], kernel=["wendland", "cubic", "spiky"])
     combos = [("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)), ("q1=0 Hg=0 ny=12", dict(q1=0.0, Hg=0.0, ny=12))]
+    reading = (
+        "Bending is harder: with 6 to 16 particles through the thickness the period is "
+        "several percent long and converges from above (positive signed errors), toward the "
+        "Timoshenko value about 0.5 % above plate theory. Hourglass control stiffens the plate "
+        "and shortens the period, so Hg 30 lands closer to the analytic period by cancelling "
+        "part of the resolution error, not by being more accurate; Hg 0 shows the resolution "
+        "error alone. Viscosity and the time-step factor up to 0.6 do not change the period; "
+        "a smaller support (skr 1.5) is cheaper and stiffer in bending. Resolution is what "
+        "buys accuracy here, at about the third power of the particle count per unit length "
+        "in 2d (particles times steps).")
 
     def __init__(self):
         k = self.KL / self.L
@@ -252,7 +274,7 @@ run 10000000
     def error(self, rundir, p):
         d = np.loadtxt(rundir / "hist.txt", comments="#")
         T = period_from(d[:, 0], d[:, 1])
-        return abs(T / self.T - 1.0), dict(period=T)
+        return abs(T / self.T - 1.0), dict(period=T, signed=T / self.T - 1.0)
 
     def work(self, p):
         return dict(stroke_mm=None)
@@ -274,6 +296,19 @@ class Upset(Scene):
               ("q1=0 l0=0.5", dict(q1=0.0, l0=0.5)), ("q1=0 speed=40", dict(q1=0.0, speed=40.0)),
               ("q1=0 l0=0.5 speed=40", dict(q1=0.0, l0=0.5, speed=40.0)),
               ("q1=0 l0=0.375", dict(q1=0.0, l0=0.375))]
+    reading = (
+        "For a forging engineer this is the scene that matters: the press force. Two knobs "
+        "dominate. Artificial viscosity (Table 4's q1 0.6) adds a viscous stress proportional "
+        "to the strain rate, so at a sped-up press it raises the force (all signed errors are "
+        "positive); q1 0 removes most of the error and is cheaper. The press speed (the "
+        "quasi-static acceleration factor) trades time for inertia: halving the speed doubles "
+        "the cost; far above 20 m/s the billet's inertia shows in the force. The particle "
+        "spacing converges the rest at about first order, down to the surface-layer floor of "
+        "a few percent (the first particle layer at each die deforms less than the interior). "
+        "Contact stiffness E_c, kernel, hourglass coefficient and support radius change the "
+        "force by less than a percent or two. A time-step factor of 0.9 is unstable (bonds "
+        "stretch past the ghost cutoff). Resets (up) are not needed to 22 % height reduction; "
+        "where they happen (up 0.3) they raise the force error.")
 
     def script(self, code, p, rundir):
         stlgen.write_binary(rundir / "plane.stl", stlgen.plane(half=20.0, n=4))
@@ -330,7 +365,7 @@ run 10000000
         errs = np.array(errs)
         if len(errs) < 10:
             return float("nan"), dict(note="stroke not reached")
-        return float(np.abs(errs).max()), dict(bias=float(errs.mean()))
+        return float(np.abs(errs).max()), dict(signed=float(errs[np.argmax(np.abs(errs))]))
 
     def work(self, p):
         return dict(stroke_mm=self.STROKE)
@@ -343,6 +378,14 @@ class Shear(Scene):
     error_label = "worst cumulative-strain error (relative)"
     base = dict(TABLE4, l0=1.0, cut=2.0)
     knobs = dict(up=[0.1, 0.2, 0.3, 0.5, 0.7, 1.0], l0=[1.0, 0.5])
+    reading = (
+        "The cumulative strain across resets is exact to round-off for every particle that "
+        "keeps a positive det F, at any reset threshold: resets compose F exactly. The large "
+        "errors at some thresholds come from the few particles at the acute corners of the "
+        "sheared block (the particles_off column of summary.json), whose supports become too "
+        "thin: they invert (det F <= 0, reported by pair tlsph as a warning) and then keep the "
+        "output of their last reset. The threshold changes the cost little here (a reset is a "
+        "partner rebuild); in the forging cases it decides how often that rebuild runs.")
     combos = []
 
     def script(self, code, p, rundir):
@@ -382,14 +425,100 @@ write_dump all custom final.dump id c_e[2] c_e[4] f_state[24] modify format floa
         lines = (rundir / "final.dump").read_text().splitlines()
         d = np.array([[float(v) for v in l.split()] for l in lines[9:] if l.strip()])
         g = self.GAMMA
-        e = max(np.abs(d[:, 2] / (0.5 * g) - 1).max(), np.abs(d[:, 1] / (0.5 * g * g) - 1).max())
-        return float(e), dict(resets=float(d[:, 3].mean()))
+        dev = np.maximum(np.abs(d[:, 2] / (0.5 * g) - 1), np.abs(d[:, 1] / (0.5 * g * g) - 1))
+        # the particles off by more than round-off: the acute corners of the sheared block
+        # where a particle inverts (det F <= 0, reported by pair tlsph) keep their last output
+        return float(dev.max()), dict(resets=float(d[:, 3].mean()),
+                                      particles_off=int((dev > 1e-9).sum()))
 
     def work(self, p):
         return dict(stroke_mm=None)
 
 
-SCENES = {s.name: s for s in (Bar(), Plate(), Upset(), Shear())}
+class Pipe(Scene):
+    """The quick seamless-pipe case (examples/forging/pipe) to PCT % of its punch stroke at
+    several particle spacings, against its own finest run (self-convergence)."""
+    name = "pipe"
+    PCT, RANKS, REF = 25.0, 2, 0.6
+    answer = ("seamless pipe by reverse extrusion (examples/forging/pipe), first 25 % of the "
+              "punch stroke, 2 MPI ranks: punch-force curve and die fill against the run at "
+              "l0 0.6 mm (self-convergence)")
+    error_label = ("punch-force error max |F - F_ref| / max F_ref, force averaged over "
+                   "0.25 mm of stroke (reference l0 0.6 mm)")
+    base = dict(l0=0.8)
+    base_label = "l0=0.8"    # the quick case's spacing
+    knobs = dict(l0=[1.2, 1.0, 0.8, 0.6])
+    reading = (
+        "Self-convergence of the quick seamless-pipe case over its first quarter stroke: the "
+        "punch-force curve at each spacing against the finest run. The cost grows with about "
+        "the fourth power of 1 / l0 (particles times steps), the force difference shrinks "
+        "with the spacing; the die-fill column shows the filling of the container wall.")
+    combos = []
+
+    def runs(self):
+        # the reference first: the others are scored against it
+        return [("plugin", f"l0={v}", dict(l0=v)) for v in sorted(self.knobs["l0"])] 
+
+    def custom_run(self, label, p, host, outdir, build):
+        import resource
+        sys.path.insert(0, str(ROOT / "examples" / "forging"))
+        import run_case
+        case = run_case.load_case("pipe")
+        res = f"acc{p['l0']}"
+        case.RES[res] = p["l0"]
+        rundir = outdir / "runs" / key_of(self.name, "plugin", label)
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        os.environ["TLSPH_BUILD_DIR"] = str(build)    # tools/lmp runs the study's copy
+        try:
+            # 40 frames over the whole stroke: the stop is checked every 2.5 % of it
+            run_case.run(case, res, host, self.RANKS, rundir, stop=self.PCT, nframes=40,
+                         quiet=True)
+            failed = None
+        except SystemExit as exc:
+            failed = str(exc)[:200]
+        finally:
+            del os.environ["TLSPH_BUILD_DIR"]
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        log = (rundir / "log.lammps").read_text() if (rundir / "log.lammps").exists() else ""
+        facts = run_case.log_facts(rundir) if log else {}
+        rec = dict(scene=self.name, code="plugin", label=label, params=p,
+                   wall_s=time.perf_counter() - t0, rc=0 if failed is None else 1,
+                   cpu_s=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
+                   maxrss_mb=after.ru_maxrss / 1024.0, ranks=self.RANKS,
+                   atoms=facts.get("particles"), steps=facts.get("steps"),
+                   stroke_mm=case.STROKE * self.PCT / 100.0, mem_mb=parse_log(log).get("mem_mb"))
+        if facts.get("loop_time_s"):
+            rec["psteps_per_s"] = rec["atoms"] * rec["steps"] / facts["loop_time_s"]
+        if failed:
+            rec.update(error=None, failed=failed)
+        return rec
+
+    def error(self, rundir, p):
+        sys.path.insert(0, str(ROOT / "examples" / "forging"))
+        import forging as fg
+        ref = fg.read_csv(rundir.parent / f"l0={self.REF}" / "force_stroke.csv")
+        d = fg.read_csv(rundir / "force_stroke.csv")
+        s_end = min(ref["stroke_mm"].max(), d["stroke_mm"].max())
+
+        def binned(run):    # mean force over 0.25 mm of stroke: the curve a press log shows
+            edges = np.arange(0.0, s_end + 1e-9, 0.25)
+            s, f = run["stroke_mm"], np.abs(run["force_kN"])
+            return np.array([f[(s >= a) & (s < b)].mean() for a, b in zip(edges[:-1], edges[1:])])
+        f_ref, f = binned(ref), binned(d)
+        diff = (f - f_ref) / f_ref.max()
+        err = float(np.abs(diff).max())
+        return err, dict(signed=float(diff[np.argmax(np.abs(diff))]),
+                         max_speed=float(d["max_speed"].max()), resets=float(d["resets"].max()),
+                         peak_force_kN=float(f.max()), fill=float(d["fill_container"][-1]),
+                         fill_ref=float(ref["fill_container"][-1]),
+                         fill_error=float(d["fill_container"][-1] - ref["fill_container"][-1]))
+
+    def work(self, p):
+        return dict(stroke_mm=11.0 * self.PCT / 100.0)
+
+
+SCENES = {s.name: s for s in (Bar(), Plate(), Upset(), Shear(), Pipe())}
 
 
 # ------------------------------------------------------------------ running
@@ -452,7 +581,7 @@ def measure(args):
     # a copy of the plugin binary: a rebuild during the study does not mix versions
     build = outdir / "plugin"
     build.mkdir(exist_ok=True)
-    src = ROOT / "build" / args.host / "tlsphplugin.so"
+    src = Path(args.plugin) if args.plugin else ROOT / "build" / args.host / "tlsphplugin.so"
     (build / "tlsphplugin.so").write_bytes(src.read_bytes())
     todo = [(SCENES[s], c, l, p) for s in args.scenes.split(",") for c, l, p in SCENES[s].runs()]
     summ_path = outdir / "summary.json"
@@ -460,6 +589,21 @@ def measure(args):
     keep = [r for r in old.get("runs", []) if r["scene"] not in args.scenes.split(",")]
     results = []
     t0 = time.time()
+    # whole-case runs (MPI, their own runner) one after the other, the reference first
+    for s, c, l, p in [t for t in todo if hasattr(t[0], "custom_run")]:
+        r = s.custom_run(l, p, args.host, outdir, build)
+        results.append(r)
+        print(f"[{time.time() - t0:6.0f} s] {s.name} {l}: cpu {r['cpu_s']:.1f} s "
+              f"{r.get('failed') or ''}", flush=True)
+    for r in results:
+        if r.get("failed"):
+            continue
+        rundir = outdir / "runs" / key_of(r["scene"], r["code"], r["label"])
+        err, extra = SCENES[r["scene"]].error(rundir, r["params"])
+        r.update(extra, error=err)
+        if r["params"]["l0"] == Pipe.REF:
+            r.update(error=None, reference=True)
+    todo = [t for t in todo if not hasattr(t[0], "custom_run")]
     with cf.ThreadPoolExecutor(max_workers=args.jobs) as ex:
         futs = {ex.submit(run_one, s, c, l, p, args.host, outdir, build): (s.name, c, l)
                 for s, c, l, p in todo}
@@ -496,7 +640,7 @@ def rescore(args):
         except Exception:
             continue
         r.update(extra)
-        r["error"] = None if not np.isfinite(err) else float(err)
+        r["error"] = None if not np.isfinite(err) or r.get("reference") else float(err)
     summary["scenes"] = {n: dict(answer=s.answer, error=s.error_label, base=s.base)
                          for n, s in SCENES.items()}
     summary["derived"] = derive(summary)
@@ -530,9 +674,9 @@ def pareto(points):
     return front
 
 
-def convergence(runs, knob):
+def convergence(runs, knob, spacing=lambda v: v):
     """Observed order p of error ~ l0^p from the runs that vary only the resolution."""
-    pts = sorted((r["params"][knob], r["error"]) for r in runs
+    pts = sorted((spacing(r["params"][knob]), r["error"]) for r in runs
                  if ok(r) and (r["label"].startswith(knob + "=") or r["label"] == "baseline")
                  and r["error"] > 0)
     if len(pts) < 3:
@@ -542,8 +686,8 @@ def convergence(runs, knob):
     return dict(order=float(np.polyfit(x, y, 1)[0]), points=[list(p) for p in pts])
 
 
-TARGETS = {"bar": [0.01, 0.003, 0.001], "plate": [0.05, 0.03, 0.02],
-           "upset": [0.10, 0.05, 0.02], "shear": [0.01, 1e-3, 1e-4]}
+TARGETS = {"bar": [0.01, 0.003, 0.001], "plate": [0.05, 0.03, 0.02], "pipe": [0.10, 0.05],
+           "upset": [0.10, 0.05, 0.03], "shear": [0.01, 1e-3, 1e-4]}
 
 
 def derive(summary):
@@ -560,12 +704,13 @@ def derive(summary):
             front = pareto([(r["cpu_s"], r["error"]) for r in rr])
             d[code] = dict(pareto=[rr[i]["label"] for i in front],
                            failed=[r["label"] + ": " + r["failed"] for r in runs
-                                   if r["code"] == code and not ok(r)])
+                                   if r["code"] == code and not ok(r) and r.get("failed")])
             res_knob = "ny" if name == "plate" else "l0"
-            conv = convergence([r for r in runs if r["code"] == code], res_knob)
+            conv = convergence([r for r in runs if r["code"] == code], res_knob,
+                               (lambda ny: Plate.H / ny) if name == "plate" else (lambda v: v))
             if conv:
                 d[code]["convergence_" + res_knob] = conv
-            base = next((r for r in rr if r["label"] == "baseline"), None)
+            base = next((r for r in rr if r["label"] == SCENES[name].base_label), None)
             if base:
                 d[code]["baseline"] = dict(error=base["error"], cpu_s=base["cpu_s"])
             rec = []
@@ -618,7 +763,7 @@ def plot_scene(summary, name, path):
                        label=f"{code}: {k}")
             for r in g:
                 if k not in ("baseline",):
-                    ax.annotate(r["label"].split("=", 1)[-1] if k != "combination" else r["label"],
+                    ax.annotate(r["label"],
                                 (r["cpu_s"], max(r["error"], 1e-7)), fontsize=6,
                                 xytext=(3, 2), textcoords="offset points")
         front = pareto([(r["cpu_s"], r["error"]) for r in rr])
@@ -638,6 +783,25 @@ def plot_scene(summary, name, path):
 
 def fmt(v, f="{:.3g}"):
     return "-" if v is None else f.format(v)
+
+
+def table4_words(summary, name, code):
+    """What the Table 4 settings buy on this scene, against the other runs."""
+    rr = [r for r in summary["runs"] if r["scene"] == name and r["code"] == code and ok(r)]
+    base = next((r for r in rr if r["label"] == SCENES[name].base_label), None)
+    if base is None:
+        return ""
+    best = min(rr, key=lambda r: r["error"])
+    cheaper = [r for r in rr if r["error"] <= base["error"] and r["cpu_s"] < base["cpu_s"]]
+    w = (f"Table 4 settings: error {base['error']:.3g}"
+         + (f" (signed {base['signed']:+.3g})" if base.get("signed") is not None else "")
+         + f" for {base['cpu_s']:.3g} CPU s ({base['label']}); the most accurate run is {best['label']} "
+         f"(error {best['error']:.3g}, {best['cpu_s'] / base['cpu_s']:.2g} x the cost)")
+    if cheaper:
+        c = min(cheaper, key=lambda r: r["cpu_s"])
+        w += (f"; {len(cheaper)} run(s) are at least as accurate for less, the cheapest "
+              f"{c['label']} (error {c['error']:.3g}, {c['cpu_s'] / base['cpu_s']:.2g} x the cost)")
+    return w + "."
 
 
 def write_doc(outdir):
@@ -671,7 +835,7 @@ def write_doc(outdir):
         der = summary["derived"].get(name, {})
         plot_scene(summary, name, img / f"{name}.png")
         lines += [f"## {name}: {s.answer}", "", f"Error: {s.error_label}.", "",
-                  f"![{name}](img/accuracy/{name}.png)", ""]
+                  f"![{name}](img/accuracy/{name}.png)", "", s.reading, ""]
         for code in ("plugin", "machdyn"):
             d = der.get(code)
             if not d:
@@ -685,20 +849,42 @@ def write_doc(outdir):
                              f"{conv['order']:.2f} (error ~ spacing^p, from "
                              f"{len(conv['points'])} spacings).")
             lines.append(f" Pareto front: {', '.join(d['pareto'])}.")
+            lines.append(" " + table4_words(summary, name, code))
             if d.get("failed"):
                 lines.append(" Runs that failed or gave no measurement: " +
                              "; ".join(d["failed"]) + ".")
             lines.append("")
-        lines += ["| code | run | error | CPU s | particles | steps | particle-steps/s | "
-                  "memory MB (LAMMPS) | peak RSS MB |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+        lines += ["| code | run | error | signed | CPU s | particles | steps | particle-steps/s | "
+                  "memory MB (LAMMPS) | peak RSS MB |",
+                  "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for r in sorted(runs, key=lambda r: (r["code"] != "plugin", r["label"] != "baseline",
                                              r["label"])):
-            e = fmt(r.get("error")) if ok(r) else "failed"
-            lines.append(f"| {r['code']} | {r['label']} | {e} | {r['cpu_s']:.1f} | "
+            e = fmt(r.get("error")) if ok(r) else ("reference" if r.get("reference") else "failed")
+            sg = fmt(r.get("signed"), "{:+.3g}") if ok(r) else ""
+            lines.append(f"| {r['code']} | {r['label']} | {e} | {sg} | {r['cpu_s']:.1f} | "
                          f"{fmt(r.get('atoms'), '{}')} | {fmt(r.get('steps'), '{}')} | "
                          f"{fmt(r.get('psteps_per_s'), '{:.3g}')} | {fmt(r.get('mem_mb'), '{:.1f}')} | "
                          f"{r['maxrss_mb']:.0f} |")
         lines.append("")
+        ref = next((r for r in runs if r.get("reference")), None)
+        if name == "pipe" and ref and ref.get("max_speed", 0) > 5 * 20.0:
+            lines += [f"**The reference run is not converged:** a particle reached "
+                      f"{ref['max_speed']:.0f} m/s, more than 5 x the 20 m/s punch, after one "
+                      f"of its {ref['resets']:.0f} resets (the reset blow-up described in "
+                      "[forging.md](forging.md)). Until that is fixed this scene cannot say "
+                      "which spacing gives a 5 % punch force; the differences between the "
+                      "coarser runs (none of them blew up) bound the spacing effect instead.", ""]
+        if name == "pipe":
+            lines += ["| l0 [mm] | particles | peak punch force [kN] | container fill | fill minus "
+                      "reference fill | resets | fastest particle [m/s] |",
+                      "|---:|---:|---:|---:|---:|---:|---:|"]
+            for r in sorted(runs, key=lambda r: -r["params"]["l0"]):
+                if r.get("fill") is not None:
+                    lines.append(f"| {r['params']['l0']} | {r.get('atoms')} | "
+                                 f"{r['peak_force_kN']:.1f} | {r['fill']:.3f} | "
+                                 f"{r['fill_error']:+.3f} | {r['resets']:.0f} | "
+                                 f"{r['max_speed']:.0f} |")
+            lines.append("")
         rec = der.get("plugin", {}).get("recommended", [])
         if rec:
             lines += ["Cheapest plugin run for each accuracy target:", "",
@@ -720,9 +906,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--host", default="pypi")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--scenes", default="bar,plate,upset,shear")
+    ap.add_argument("--scenes", default="bar,plate,upset,shear,pipe")
     ap.add_argument("--out", default=str(ROOT / "build" / "accuracy"))
     ap.add_argument("--write-doc", action="store_true")
+    ap.add_argument("--plugin", default=None,
+                    help="plugin binary to study (default build/HOST/tlsphplugin.so)")
     ap.add_argument("--list", action="store_true", help="print the runs and exit")
     ap.add_argument("--rescore", action="store_true",
                     help="recompute the errors from the run directories (no runs)")

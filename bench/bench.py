@@ -508,6 +508,16 @@ def write_doc(summary, path):
                      f"time, {de['loop_percent_over_keyword_left_out']:+.1f} % loop time "
                      f"(target {de['target']}; the step's loops are compiled per effect set, so "
                      "the two runs execute the same code).\n")
+        pr = h.get("profile")
+        if pr:
+            L.append("Where the time goes (plugin, 3456 particles, q1 0.6, Hg 10, 1 rank; "
+                     "share of `perf record` timer samples; `eval<FL>` is the step's particle "
+                     "and bond loop, instantiated for the effects the scene uses):\n")
+            L.append("| share of samples | object | function |")
+            L.append("|---:|---|---|")
+            for r in pr["top"]:
+                L.append(f"| {r['percent']:.1f} % | {r['object']} | `{r['symbol']}` |")
+            L.append("")
         L.append("Plugin effect costs (3456 particles, 1 rank, each row adds to the previous):\n")
         L.append("| variant | pair_coeff tail | loop: us per particle-step | marginal [us] | "
                  "marginal [% of elastic] | CPU: us per particle-step | marginal [us] | "
@@ -536,6 +546,33 @@ def write_doc(summary, path):
         L.append("```\n")
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     Path(path).write_text("\n".join(L))
+
+
+def profile(host, outdir):
+    """Where the time goes: `perf record` (timer sampling) of the small block with q1 0.6,
+    Hg 10 on 1 rank, the share of each function in the samples (None without perf)."""
+    perf = shutil.which("perf")
+    case = Case("profile", "plugin", host, 1, plugin_input(*SMALL, STEPS_SMALL,
+                                                           PLUGIN_EFFECTS[-1][1]), outdir)
+    case.build = outdir / host / "plugin"
+    if perf is None:
+        return None
+    env = dict(os.environ, OMP_NUM_THREADS="1", TLSPH_BUILD_DIR=str(case.build))
+    data = case.dir / "perf.data"
+    rec = subprocess.run([perf, "record", "-q", "-o", str(data), "--"] + case.cmd, cwd=case.dir,
+                         env=env, capture_output=True, text=True)
+    if rec.returncode != 0:
+        return None
+    rep = subprocess.run([perf, "report", "-i", str(data), "--no-children", "--stdio",
+                          "--sort", "dso,symbol"], capture_output=True, text=True)
+    rows = []
+    for line in rep.stdout.splitlines():
+        m = re.match(r"\s*([\d.]+)%\s+(\S+)\s+\[.\]\s+(.*)", line)
+        if m:
+            sym = re.sub(r"<.*>", "<...>", m.group(3)).strip()[:90].strip()
+            rows.append({"percent": float(m.group(1)), "object": m.group(2), "symbol": sym})
+    return {"command": "perf record -- " + " ".join(case.cmd) + f"  (in {case.dir})",
+            "top": rows[:12]}
 
 
 def machine():
@@ -584,6 +621,7 @@ def main(argv=None):
             print(f"benchmarking host {h} ({a.reps} repeats per timing) ...", flush=True)
             load = os.getloadavg()
             hs = bench_host(h, out, a.reps)
+            hs["profile"] = profile(h, out)
             hs["loadavg_1min_before_after"] = [load[0], os.getloadavg()[0]]
             hs["lammps"] = next(v["lammps"] for v in hs["measurements"].values())
             summary["hosts"][h] = hs
