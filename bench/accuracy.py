@@ -654,7 +654,13 @@ def machine():
         load = os.getloadavg()
     except OSError:
         load = None
-    return dict(cpus=os.cpu_count(), platform=platform.platform(), loadavg_at_end=load)
+    try:
+        commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                                capture_output=True, text=True).stdout.strip() or None
+    except OSError:
+        commit = None
+    return dict(cpus=os.cpu_count(), platform=platform.platform(), loadavg_at_end=load,
+                commit=commit)
 
 
 # ------------------------------------------------------------------ analysis
