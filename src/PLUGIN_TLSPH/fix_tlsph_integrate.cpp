@@ -24,6 +24,7 @@
 #include "update.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cstring>
 #include <mpi.h>
 
@@ -84,6 +85,7 @@ void FixTLSPHIntegrate::init()
 {
   pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
   if (cfl > 0.0 && !pair) error->all(FLERR, "Fix tlsph/integrate cfl requires pair_style tlsph");
+  if (cfl > 0.0) pair->request_damping_dt();
   reset_dt();
 }
 
@@ -134,11 +136,11 @@ void FixTLSPHIntegrate::end_of_step()
 }
 
 // next step = cfl x global minimum particle limit (measured now unless limit > 0),
-// as fix dt/reset does it
+// as fix dt/reset does it; the damping forces' own limit is not scaled by cfl
 void FixTLSPHIntegrate::adapt_dt(double limit)
 {
   if (!(limit > 0.0)) {
-    double dtloc = pair->stable_dt();
+    double dtloc = std::min(pair->stable_dt(), pair->damping_dt() / cfl);
     MPI_Allreduce(&dtloc, &limit, 1, MPI_DOUBLE, MPI_MIN, world);
   }
   dtlimit = limit;

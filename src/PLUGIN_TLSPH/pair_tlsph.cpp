@@ -51,8 +51,8 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     Pair(lmp), defgrad(nullptr), cauchy(nullptr), hgerror(nullptr), work_plastic(0.0),
     work_viscous(0.0), work_hourglass(0.0), work_fracture(0.0), energy_elastic(0.0), state(nullptr),
     tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), output_requested(0),
-    nmax_out(0), dt_crit(0.0), nbad_all(0), maxwarn(10), reset_up(0.0), reset_length(0.0),
-    nmax_trip(0), spacing_stale(true)
+    nmax_out(0), dt_crit(0.0), dt_damp(1.0e300), damping_requested(false), nbad_all(0), maxwarn(10), reset_up(0.0),
+    reset_length(0.0), nmax_trip(0), spacing_stale(true)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -233,6 +233,7 @@ void PairTLSPH::coeff(int narg, char **arg)
 
 void PairTLSPH::init_style()
 {
+  damping_requested = false;    // fix tlsph/integrate cfl asks again in its init
   if (!atom->tag_enable) error->all(FLERR, "Pair tlsph requires atom IDs");
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR, "Pair tlsph requires an atom map: use 'atom_modify map array' before the box");
@@ -665,7 +666,8 @@ template <int FL> void PairTLSPH::eval()
   const double dt = update->dt;
   const bool advance = !update->setupflag;    // history moves only in real time steps
   double **st = state->state;
-  double dtmin = 1.0e300;
+  double dtmin = 1.0e300, dtdamp = 1.0e300;
+  const bool damp_dt = damping_requested;
   std::vector<tagint> bad;
   std::vector<int> gone;
   // this particle's bond separations and relative velocities, gathered once per step
@@ -764,6 +766,7 @@ template <int FL> void PairTLSPH::eval()
     const bool hg_plastic = st[i][Col::EPSP] > HG_PLASTIC_STRAIN;
     const double hgc = 0.25 * m.Hg * vol0 * (hg_plastic ? m.rho0 * m.c0 : m.E);
     double hg_num = 0.0, hg_den = 0.0;
+    Mat3 damp = Mat3::Zero();    // sum_j c_ij e_ij (x) e_ij of the velocity-damping forces
     Vec3 fi = Vec3::Zero();
     for (int p = 0; p < n; p++) {
       const int j = jl[p];
@@ -780,12 +783,17 @@ template <int FL> void PairTLSPH::eval()
                                           m.q1, m.q2);
           fij += fv;
           if ((FL & OUT) && advance) work_viscous += dt * fv.dot(dv);
+          if (damp_dt)
+            damp += (viscosity_damping(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0, m.q1,
+                                       m.q2) / r2) * dx * dx.transpose();
         }
         if (FL & HG) {
           const Vec3 fh = hg_plastic
               ? hourglass_viscous_force(Fd, dX, dx, dv, r2, hgc * b[BCol::B_W])
               : hourglass_force(F, dX, dx, r2, hgc * b[BCol::B_W]);
           fij += fh;
+          if (damp_dt && hg_plastic)
+            damp += (hourglass_viscous_damping(dX, hgc * b[BCol::B_W]) / r2) * dx * dx.transpose();
           // its work by the trapezoid rule: x moved by dt v(n+1/2) while the force went
           // from f(n) to f(n+1); the previous force is kept with the bond (only for the tally)
           if (FL & OUT) {
@@ -808,6 +816,7 @@ template <int FL> void PairTLSPH::eval()
     f[i][0] += fi[0];
     f[i][1] += fi[1];
     f[i][2] += fi[2];
+    if ((FL & (VISC | HG)) && damp_dt) dtdamp = std::min(dtdamp, damping_dt_limit(damp, mi));
 
     if ((FL & FAIL) && !gone.empty()) {    // the bonds act this step, then separate
       nbroken += gone.size();
@@ -822,7 +831,21 @@ template <int FL> void PairTLSPH::eval()
     }
   }
   dt_crit = dtmin;
+  dt_damp = dtdamp;
   report_bad(bad, "det F <= 0 (no stress force applied)");
+}
+
+// Explicit stability of the velocity-damping forces (viscosity, viscous hourglass), which
+// act on v(n+1/2): a damper of rate c/m is stable for dt < 2 m / c. The fastest mode
+// (neighbours moving against each other, both sides of each bond acting) has c ~ 4 lambda,
+// lambda the largest eigenvalue of particle i's damping tensor. Short reference bonds
+// (a reset in a compressed region) raise lambda several-fold.
+double PairTLSPH::damping_dt_limit(const Mat3 &damp, double mi)
+{
+  Eigen::SelfAdjointEigenSolver<Mat3> es;
+  es.computeDirect(damp, Eigen::EigenvaluesOnly);
+  const double lam = es.eigenvalues()[2];
+  return lam > 0.0 ? mi / (2.0 * lam) : 1.0e300;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -47,6 +47,8 @@ class PairTLSPH : public Pair {
   double work_plastic, work_viscous, work_hourglass, work_fracture;
   double energy_elastic;    // stored elastic energy of this rank's particles, last step
   double stable_dt() const { return dt_crit; }    // this rank's CFL limit l0/(c + |v|)
+  double damping_dt() const { return dt_damp; }   // this rank's limit of the damping forces
+  void request_damping_dt() { damping_requested = true; }    // measured only when asked
   bigint nbad_total() const { return nbad_all; }
   FixTLSPHState *state;
 
@@ -64,7 +66,8 @@ class PairTLSPH : public Pair {
   class NeighList *list_build;         // occasional full list used to build partners
   int output_requested, nmax_out;
   bool seed_hg;    // this force computation built the partners (B_FH not yet set)
-  double dt_crit;
+  double dt_crit, dt_damp;
+  bool damping_requested;    // a CFL-adaptive integrator uses damping_dt (reset at init)
   bigint nbad_all;
   int maxwarn;
   double cut_factor;                  // ghost cutoff / support radius
@@ -80,6 +83,7 @@ class PairTLSPH : public Pair {
   void resolve_partners();
   bool correct_gradients(int i);
   static bool well_shaped(const TLSPH::Mat3 &M, int n, int dim);
+  static double damping_dt_limit(const TLSPH::Mat3 &damp, double mi);
   double reset_up, reset_length;
   int nmax_trip;
   void grow_output();

@@ -29,6 +29,16 @@ inline Vec3 viscosity_force(const Vec3 &dx, const Vec3 &dv, double r2, double dw
   return (0.5 * vol_i * mj * (-q1 * c + q2 * eta_r * r) * eta_r * dw) * dx;
 }
 
+// Damping rate of viscosity_force: its force on i per unit approach speed along the bond,
+// 0.5 vol_i m_j (q1 c + 2 q2 eta) h |dw| r / (r^2 + 0.01 h^2) (the tangent in the q2 term).
+inline double viscosity_damping(const Vec3 &dx, const Vec3 &dv, double r2, double dw, double h,
+                                double vol_i, double mj, double c, double q1, double q2)
+{
+  const double den = r2 + 0.01 * h * h;
+  const double eta = h * std::fabs(std::fmin(dv.dot(dx), 0.0)) / den;    // abs(eta_ij)
+  return 0.5 * vol_i * mj * (q1 * c + 2.0 * q2 * eta) * h * std::fabs(dw) * std::sqrt(r2) / den;
+}
+
 // Hourglass control, Eq. 16-18, this side's half: error of the ideal separation F_i X_ij
 // projected on the current bond, restoring force along the bond of magnitude
 // Hg/4 E V_i V_j W |(F_i X_ij - x_ij) . e| / |X_ij|^2 (r2 = |x_ij|^2: one division, no root).
@@ -49,6 +59,12 @@ inline Vec3 hourglass_viscous_force(const Mat3 &Fdi, const Vec3 &dX, const Vec3 
 {
   const double e_dx = (Fdi * dX - dv).dot(dx);
   return (-coeff_vvw * e_dx / (std::sqrt(dX.squaredNorm()) * r2)) * dx;
+}
+
+// Damping rate of hourglass_viscous_force: force per unit relative speed along the bond
+inline double hourglass_viscous_damping(const Vec3 &dX, double coeff_vvw)
+{
+  return coeff_vvw / dX.norm();
 }
 
 }    // namespace TLSPH

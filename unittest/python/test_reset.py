@@ -210,3 +210,47 @@ write_dump all custom final.dump id x y z vx vy vz f_state[12] f_state[24] modif
     for k in ["x", "y", "z", "vx", "vy", "vz", "f_state[12]", "f_state[24]"]:
         scale = max(np.abs(b[k]).max(), 1e-30)
         assert np.abs(c[k] - b[k]).max() <= 1e-12 * scale, k
+
+
+# Hot steel block (E 9 GPa, four-arm joint parameters: q1 1, Hg 10, up 0.4) upset between
+# a held bottom layer and a top layer driven down at 10 m/s, free sides, CFL step. Each
+# reset rebuilds the bonds from the compressed configuration: the short reference bonds
+# stiffen the viscous hourglass and viscosity terms beyond the explicit limit of the old
+# step unless the step follows them (before the fix: energy sum 705 J above the 75 J of
+# work after 3000 steps, particles at 711 m/s).
+UPSET = header(box="-10 18 -10 18 -1 11", region="0 8 0 8 0 10", coeff="rho0 7.7e-6 E 9 "
+               "nu 0.3 skr 2.01 strength j2 0.023 0.002 viscosity 1.0 0 hourglass 10",
+               skin=0.4) + """
+fix reset all tlsph/reset up 0.4
+region rtop block INF INF INF INF 9 INF units box
+region rbot block INF INF INF INF INF 1 units box
+group top region rtop
+group bot region rbot
+velocity top set 0 0 -10
+fix ht top setforce 0 0 0
+fix hb bot setforce 0 0 0
+fix int all tlsph/integrate cfl 0.3
+compute en all tlsph/energy
+variable spd atom sqrt(vx*vx+vy*vy+vz*vz)
+compute vmax all reduce max v_spd
+variable nr equal f_reset[1]
+fix p all print 1 "$(step) $(dt:%.10g) ${nr} $(c_en[6]:%.10g) $(f_ht[3]:%.10g) $(c_vmax:%.6g)" &
+    file hist.txt screen no
+run 3000
+"""
+
+
+def test_upsetting_energy_and_speed_continuous_at_resets(tmp_path):
+    lmp(UPSET, tmp_path)
+    step, dt, nres, esum, fz, vmax = read_print(tmp_path / "hist.txt").T
+    work = np.concatenate([[0.0], np.cumsum(10.0 * fz[1:] * dt[1:])])    # top layer's work
+    resets = np.nonzero(np.diff(nres) > 0)[0] + 1
+    assert len(resets) >= 2, nres[-1]
+    assert vmax.max() < 15.0, vmax.max()    # driven at 10 m/s
+    # energy balance: kinetic + internal + dissipated = initial + work, to 5 %
+    balance = esum - esum[0] - work
+    assert np.abs(balance).max() < 0.05 * work[-1], (np.abs(balance).max(), work[-1])
+    # no jump at a reset: 50 steps after it the balance moved by < 1 % of the work
+    for k in resets:
+        j = min(k + 50, len(step) - 1)
+        assert abs(balance[j] - balance[k - 1]) < 0.01 * work[k], (k, balance[j], work[k])
