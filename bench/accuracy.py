@@ -876,10 +876,11 @@ def write_doc(outdir):
         if name == "pipe" and ref and ref.get("max_speed", 0) > 5 * 20.0:
             lines += [f"**The reference run is not converged:** a particle reached "
                       f"{ref['max_speed']:.0f} m/s, more than 5 x the 20 m/s punch, after one "
-                      f"of its {ref['resets']:.0f} resets (the reset blow-up described in "
-                      "[forging.md](forging.md)). Until that is fixed this scene cannot say "
-                      "which spacing gives a 5 % punch force; the differences between the "
-                      "coarser runs (none of them blew up) bound the spacing effect instead.", ""]
+                      f"of its {ref['resets']:.0f} resets: the reset blow-up that the damping "
+                      "time-step limit of fix tlsph/integrate cfl now prevents (commit "
+                      "c7489c9, [forging.md](forging.md)); these runs predate it, rerun "
+                      "`bench/accuracy.py --scenes pipe --write-doc`. Until then this scene "
+                      "cannot say which spacing gives a 5 % punch force.", ""]
         if name == "pipe":
             lines += ["| l0 [mm] | particles | peak punch force [kN] | container fill | fill minus "
                       "reference fill | resets | fastest particle [m/s] |",
