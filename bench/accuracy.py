@@ -40,6 +40,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "unittest" / "python"))
+sys.path.insert(0, str(ROOT / "bench"))
+import bench  # noqa: E402
 import stlgen  # noqa: E402
 
 # the paper's Table 4 values (and the plugin's defaults for what the table does not set)
@@ -524,15 +526,13 @@ SCENES = {s.name: s for s in (Bar(), Plate(), Upset(), Shear(), Pipe())}
 # ------------------------------------------------------------------ running
 
 def parse_log(text):
-    out = {}
-    m = re.search(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
-    if m:
-        out.update(loop_s=float(m.group(1)), ranks=int(m.group(2)), steps=int(m.group(3)),
-                   atoms=int(m.group(4)))
+    """Loop time, ranks, steps, atoms and memory from a LAMMPS log (bench.py's reader)."""
+    full = bench.parse_log(text)
+    out = {k: full[k] for k in ("loop_s", "ranks", "steps", "atoms") if k in full}
+    if "loop_s" in out:
         out["psteps_per_s"] = out["atoms"] * out["steps"] / max(out["loop_s"], 1e-9)
-    m = re.search(r"Per MPI rank memory allocation \(min/avg/max\) = (\S+) \| (\S+) \| (\S+)", text)
-    if m:
-        out["mem_mb"] = float(m.group(2))
+    if "mem_mb_per_rank_avg" in full:
+        out["mem_mb"] = full["mem_mb_per_rank_avg"]
     return out
 
 
@@ -787,6 +787,13 @@ def plot_scene(summary, name, path):
     plt.close(fig)
 
 
+def psteps_cpu(r):
+    """Particle-steps per CPU second (loop-time rates suffer from other jobs' load)."""
+    if r.get("atoms") and r.get("steps") and r.get("cpu_s"):
+        return r["atoms"] * r["steps"] / r["cpu_s"]
+    return None
+
+
 def fmt(v, f="{:.3g}"):
     return "-" if v is None else f.format(v)
 
@@ -860,7 +867,7 @@ def write_doc(outdir):
                 lines.append(" Runs that failed or gave no measurement: " +
                              "; ".join(d["failed"]) + ".")
             lines.append("")
-        lines += ["| code | run | error | signed | CPU s | particles | steps | particle-steps/s | "
+        lines += ["| code | run | error | signed | CPU s | particles | steps | particle-steps per CPU s | "
                   "memory MB (LAMMPS) | peak RSS MB |",
                   "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for r in sorted(runs, key=lambda r: (r["code"] != "plugin", r["label"] != "baseline",
@@ -869,7 +876,7 @@ def write_doc(outdir):
             sg = fmt(r.get("signed"), "{:+.3g}") if ok(r) else ""
             lines.append(f"| {r['code']} | {r['label']} | {e} | {sg} | {r['cpu_s']:.1f} | "
                          f"{fmt(r.get('atoms'), '{}')} | {fmt(r.get('steps'), '{}')} | "
-                         f"{fmt(r.get('psteps_per_s'), '{:.3g}')} | {fmt(r.get('mem_mb'), '{:.1f}')} | "
+                         f"{fmt(psteps_cpu(r), '{:.3g}')} | {fmt(r.get('mem_mb'), '{:.1f}')} | "
                          f"{r['maxrss_mb']:.0f} |")
         lines.append("")
         ref = next((r for r in runs if r.get("reference")), None)
