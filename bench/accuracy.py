@@ -744,6 +744,11 @@ def knob_of(label):
     return label.split("=")[0] if "=" in label and " " not in label else None
 
 
+def short(label):
+    """A run label with its numbers to 4 significant digits (l0=0.6666666666666666 -> 0.6667)."""
+    return re.sub(r"\d+\.\d{5,}", lambda m: f"{float(m.group(0)):.4g}", label)
+
+
 def plot_scene(summary, name, path):
     import matplotlib
     matplotlib.use("Agg")
@@ -760,16 +765,17 @@ def plot_scene(summary, name, path):
         for r in rr:
             k = knob_of(r["label"]) or ("baseline" if r["label"] == "baseline" else "combination")
             groups.setdefault(k, []).append(r)
-        for k, g in groups.items():
+        for gi, (k, g) in enumerate(groups.items()):
             x = [max(r["error"], 1e-7) for r in g]
+            col = f"C{gi % 10}"
             ax.scatter([r["cpu_s"] for r in g], x, marker=markers.get(k, "o"),
                        s=90 if k == "baseline" else 40,
-                       facecolors=face if face else None,
-                       edgecolors="k" if k == "baseline" else None,
+                       facecolors=face if face else col,
+                       edgecolors="k" if k == "baseline" else col,
                        label=f"{code}: {k}")
             for r in g:
                 if k not in ("baseline",):
-                    ax.annotate(r["label"],
+                    ax.annotate(short(r["label"]),
                                 (r["cpu_s"], max(r["error"], 1e-7)), fontsize=6,
                                 xytext=(3, 2), textcoords="offset points")
         front = pareto([(r["cpu_s"], r["error"]) for r in rr])
@@ -874,7 +880,7 @@ def write_doc(outdir):
                                              r["label"])):
             e = fmt(r.get("error")) if ok(r) else ("reference" if r.get("reference") else "failed")
             sg = fmt(r.get("signed"), "{:+.3g}") if ok(r) else ""
-            lines.append(f"| {r['code']} | {r['label']} | {e} | {sg} | {r['cpu_s']:.1f} | "
+            lines.append(f"| {r['code']} | {short(r['label'])} | {e} | {sg} | {r['cpu_s']:.1f} | "
                          f"{fmt(r.get('atoms'), '{}')} | {fmt(r.get('steps'), '{}')} | "
                          f"{fmt(psteps_cpu(r), '{:.3g}')} | {fmt(r.get('mem_mb'), '{:.1f}')} | "
                          f"{r['maxrss_mb']:.0f} |")
