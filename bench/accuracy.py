@@ -453,8 +453,11 @@ class Pipe(Scene):
     reading = (
         "Self-convergence of the quick seamless-pipe case over its first quarter stroke: the "
         "punch-force curve at each spacing against the finest run. The cost grows with about "
-        "the fourth power of 1 / l0 (particles times steps), the force difference shrinks "
-        "with the spacing; the die-fill column shows the filling of the container wall.")
+        "the fourth power of 1 / l0 (particles times steps). Read the force errors together "
+        "with the table below them: a non-monotonic series (one spacing off the trend) means "
+        "the quick resolution is not yet in the asymptotic range, and then only the finer "
+        "runs tell the force; the die-fill column shows how the filling of the container "
+        "wall moves with the spacing.")
     combos = []
 
     def runs(self):
