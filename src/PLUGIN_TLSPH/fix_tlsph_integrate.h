@@ -40,7 +40,7 @@ class FixTLSPHIntegrate : public Fix {
 
  private:
   double cfl, dtmax, dtv, dtf;
-  double dtlimit;         // global CFL limit l0/(c0 + |v|) of the last step (cfl only)
+  double dtlimit;         // global limit of the last step, dt = cfl x dtlimit (cfl only)
   double dtlimit_read;    // the limit read from a restart file for the next setup, 0: none
   // per atom, from a restart file until the first step uses it: 1 if set, then f (4);
   // nullptr otherwise, so a run that did not read a restart file carries nothing

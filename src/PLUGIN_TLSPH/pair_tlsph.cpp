@@ -621,9 +621,9 @@ void PairTLSPH::break_bonds(int i, const std::vector<int> &gone)
   correct_gradients(i);
 }
 
-// energy i's broken bonds take with them: its stored energy e at det F = J before the
-// break minus the energy at the F of its remaining bonds (renormalised correction, Eq. 8)
-double PairTLSPH::fracture_energy(int i, const Mat3 &s, double J, double e) const
+// energy i's broken bonds take with them: its stored energy e before the break
+// minus the energy at the F of its remaining bonds (renormalised correction, Eq. 8)
+double PairTLSPH::fracture_energy(int i, const Mat3 &s, double e) const
 {
   Mat3 F;
   if (!deformation(i, F)) return e;    // an inverted particle stores nothing (as in eval)
@@ -750,8 +750,9 @@ template <int FL> void PairTLSPH::eval()
     }
     const Mat3 sigma = R * (s - p_eos * Mat3::Identity()) * R.transpose();    // Eq. 19
     const Mat3 A = (vol0 * J) * sigma * Finv.transpose();                       // V_i P_i
+    double e = 0.0;    // stored elastic energy of i, when an output or tally needs it
     if ((FL & OUT) || eflag_either) {
-      const double e = elastic_energy(m, s, J, vol0, st[i][Col::VOLINIT]);
+      e = elastic_energy(m, s, J, vol0, st[i][Col::VOLINIT]);
       if (FL & OUT) energy_elastic += e;
       if (eflag_global) eng_vdwl += e;
       if (eflag_atom) eatom[i] += e;
@@ -822,7 +823,7 @@ template <int FL> void PairTLSPH::eval()
       nbroken += gone.size();
       break_bonds(i, gone);
       if (FL & OUT)
-        work_fracture += fracture_energy(i, s, J, elastic_energy(m, s, J, vol0, st[i][Col::VOLINIT]));
+        work_fracture += fracture_energy(i, s, e);
     }
     if (FL & OUT) {
       mat_to9(F, defgrad[i]);

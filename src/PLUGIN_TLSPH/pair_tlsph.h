@@ -77,7 +77,7 @@ class PairTLSPH : public Pair {
   template <int FL> void eval();
   template <size_t... FL> static constexpr auto eval_table(std::index_sequence<FL...>);
   void break_bonds(int i, const std::vector<int> &gone);
-  double fracture_energy(int i, const TLSPH::Mat3 &s, double J, double e) const;
+  double fracture_energy(int i, const TLSPH::Mat3 &s, double e) const;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   void resolve_partners();
