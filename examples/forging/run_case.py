@@ -136,9 +136,10 @@ def stability(case, out, l0, d, frames, facts):
     force-stroke rows, thermo), particles lost, det F <= 0 at the end, the largest die
     overlap over every step (fix vector of f_DIE[13], printed by run_stroke.lmp; the die
     maps' MaxPenetration as a cross-check) over l0, the largest particle speed over every
-    step against SPEED_BOUND x the die speed, and the energy balance: the dies' contact
-    work (sum of f_DIE[10], work done on the billet) against compute tlsph/energy's sum
-    (kinetic + elastic + plastic + viscous + hourglass)."""
+    step against SPEED_BOUND x the die speed, and the energy balance: the dies' work on
+    the billet (sum of f_DIE[10]) against compute tlsph/energy's sum (kinetic + elastic +
+    plastic + viscous + hourglass) plus the energy the die and self contacts took up
+    (f_DIE[14], f_folds[5]: stored penalty energy, contact damping, friction)."""
     log = (out / "log.lammps").read_text()
     st = {}
     for line in log.splitlines():
@@ -162,9 +163,10 @@ def stability(case, out, l0, d, frames, facts):
             if "MaxPenetration" in cells:
                 vtp_pen.append(float(np.max(cells["MaxPenetration"])))
     pen = st.get("overlap_max_mm")
-    work, esum = st.get("work_J"), st.get("energy_sum_J")
+    work, esum, econ = st.get("work_J"), st.get("energy_sum_J"), st.get("contact_J")
     if work is None and "work_J" in d:
         work, esum = float(d["work_J"][-1]), float(d["energy_sum_J"][-1])
+        econ = float(d["contact_J"][-1]) if "contact_J" in d else None
     # the first force-stroke row with a particle above the speed bound (a blow-up) and the
     # energy balance on the row before it
     first_blowup_mm, err_before = None, None
@@ -174,7 +176,8 @@ def stability(case, out, l0, d, frames, facts):
             first_blowup_mm = round(float(d["stroke_mm"][fast[0]]), 4)
             k = fast[0] - 1
             if k >= 0 and d["work_J"][k] > 0:
-                err_before = round(float((d["work_J"][k] - d["energy_sum_J"][k]) / d["work_J"][k]), 4)
+                c = d["contact_J"][k] if "contact_J" in d else 0.0
+                err_before = round(float((d["work_J"][k] - c - d["energy_sum_J"][k]) / d["work_J"][k]), 4)
     s = dict(
         nan_or_inf=bool(nonfinite_dump or nonfinite_csv or nonfinite_log),
         particles_start=int(created), particles_end=int(counts[-1]),
@@ -188,10 +191,12 @@ def stability(case, out, l0, d, frames, facts):
         max_particle_speed=st.get("speed_max"), speed_bound=SPEED_BOUND * vmax,
         speed_ok=(st["speed_max"] <= SPEED_BOUND * vmax) if "speed_max" in st else None,
         resets=int(d["resets"][-1]),
-        work_dies_J=work, energy_sum_J=esum,
+        work_dies_J=work, energy_sum_J=esum, contact_energy_J=econ,
         energy_terms_J={k: st.get(f"{k}_J") for k in
-                        ("kinetic", "elastic", "plastic", "viscous", "hourglass")},
-        energy_balance_rel_error=(round((work - esum) / work, 4) if work else None),
+                        ("kinetic", "elastic", "plastic", "viscous", "hourglass", "contact",
+                         "friction")},
+        energy_balance_rel_error=(round((work - (econ or 0.0) - esum) / work, 5) if work else None),
+        energy_balance_rel_error_without_contact=(round((work - esum) / work, 4) if work else None),
         first_speed_blowup_at_mm=first_blowup_mm,
         energy_balance_rel_error_before_first_blowup=err_before,
     )

@@ -47,9 +47,10 @@ def table(runs, res):
             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|"]
     stab = ["| case | NaN/Inf | particles lost (start -> end) | det F <= 0 at end | min det F at end | "
             "max die overlap / l0 (step max over run) | max particle speed (bound) | "
-            "die work (J) | KE+elastic+plastic+viscous+hourglass (J) | balance error (W-E)/W | "
+            "die work W (J) | billet E: KE+elastic+plastic+viscous+hourglass (J) | "
+            "contacts E_c (J) | balance error (W-E-E_c)/W | share to the contacts (W-E)/W | "
             "first blow-up (speed > bound) at | balance error just before it |",
-            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     cmds = []
     for c in CASES:
         f = runs / f"{c}-{res}" / "summary.json"
@@ -70,17 +71,20 @@ def table(runs, res):
         st = s.get("stability")
         if st:
             fmt = lambda v, f: "n/a" if v is None else format(v, f)
+            pct = lambda v, f: "n/a" if v is None else format(100 * v, f) + " %"
             stab.append(
                 f"| {c} | {'yes' if st['nan_or_inf'] else 'no'} | {st['particles_lost']} "
                 f"({st['particles_start']} -> {st['particles_end']}) | {st['detF_nonpositive_end']} | "
                 f"{st['min_detF_end']:.3f} | {fmt(st['max_overlap_over_l0'], '.3f')} | "
                 f"{fmt(st['max_particle_speed'], '.1f')} ({st['speed_bound']:g}) m/s | "
                 f"{fmt(st['work_dies_J'], '.1f')} | {fmt(st['energy_sum_J'], '.1f')} | "
-                f"{fmt(100 * st['energy_balance_rel_error'] if st['energy_balance_rel_error'] is not None else None, '.1f')} % | "
+                f"{fmt(st.get('contact_energy_J'), '.1f')} | "
+                f"{pct(st['energy_balance_rel_error'], '.2f') if st.get('contact_energy_J') is not None else 'n/a'} | "
+                f"{pct(st.get('energy_balance_rel_error_without_contact', st['energy_balance_rel_error']), '.1f')} | "
                 f"{'none' if st.get('first_speed_blowup_at_mm') is None else format(st['first_speed_blowup_at_mm'], '.2f') + ' mm'} | "
                 f"{'' if st.get('energy_balance_rel_error_before_first_blowup') is None else format(100 * st['energy_balance_rel_error_before_first_blowup'], '.1f') + ' %'} |")
         else:
-            stab.append(f"| {c} | not measured (older run) | | | | | | | | | | |")
+            stab.append(f"| {c} | not measured (older run) | | | | | | | | | | | | |")
         cmds.append(f"# {c}: " + s["command"].replace(str(fg.ROOT), "$REPO"))
     pics = []
     img = fg.ROOT / "doc" / "img" / "forging"

@@ -12,6 +12,10 @@
      damping  f_k -= 2 zeta sqrt(m_i k_k) (v_rel . n_k), f_k >= 0
      friction incremental tangential spring h (Cundall-Strack) with k_t = sum k_k,
               |h| <= min(mu |F_n|, m_f k A_i), A_i = V0^(2/3)
+   Energy (issue 8): the die does work W = sum (F_n + F_n+1)/2 . dD on the particles; the
+   contact forces do sum (F_n + F_n+1)/2 . dx_i on them; the difference is the energy the
+   contact takes up (stored penalty energy U = sum U(delta_k), normal damping, friction),
+   so that W = change of the billet's energy + contact energy.
    Triangles sit in a BVH built in the die frame; a particle at x queries it at x - D(t).
    Each rank indexes only the triangles near its particles (all ranks hold the mesh for
    the die-fill map and the VTP output).
@@ -43,17 +47,18 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using TLSPH::Vec3;
+using TLSPH::hertz_energy;
 using TLSPH::hertz_force;
 using TLSPH::hertz_stiffness;
 
-static constexpr int RESTART_VERSION = 2;
+static constexpr int RESTART_VERSION = 3;
 static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
 
 FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), area_total(0.0), motion(Motion::NONE), stroke(0.0), Ec(0.0), Hp(1.0),
     radius(0.0), damping(0.0), mu(0.0), mfactor(0.0), kshear(0.0), state(nullptr),
     peratom(nullptr), face_steps(0), vtp_every(0), ncontact(0.0), maxpen(0.0), work(0.0),
-    reduced(0), fill_reduced(0)
+    econtact(0.0), estored(0.0), efriction(0.0), reduced(0), fill_reduced(0)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix tlsph/die", error);
   file = arg[3];
@@ -68,7 +73,7 @@ FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
   restart_peratom = 1;
   vector_flag = 1;
-  size_vector = 13;
+  size_vector = 16;
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;
@@ -436,6 +441,7 @@ void FixTLSPHDie::contact(int i)
     const double f = hertz_force(Ec, R, delta, damping, m, vrel.dot(c.n));
     Fn += f * c.n;
     kn_sum += kn;
+    estored += hertz_energy(Ec, R, delta);
     if (tally) face_fn[c.face] += f;
     face_pen[c.face] = std::max(face_pen[c.face], delta);
     maxpen = std::max(maxpen, delta);
@@ -457,7 +463,8 @@ void FixTLSPHDie::contact(int i)
    friction: tangential force h (history) rotated into the tangent plane of the normal
    resultant, incremented by -k_t v_t dt and capped at min(mu |Fn|, m_f k A) (slip);
    while it sticks a viscous part -2 zeta sqrt(m k_t) v_t is added (capped too).
-   The history moves only in real time steps, not in a run's setup.
+   The history and the friction work -f_t . v_t dt move only in real time steps, not in
+   a run's setup.
 ------------------------------------------------------------------------- */
 
 Vec3 FixTLSPHDie::friction(double *hist, const Vec3 &Fn, double kt, const Vec3 &vrel,
@@ -490,8 +497,10 @@ Vec3 FixTLSPHDie::friction(double *hist, const Vec3 &Fn, double kt, const Vec3 &
     ft = h - (2.0 * damping * std::sqrt(m * kt)) * vt;
     if (ft.norm() > cap) ft *= cap / ft.norm();
   }
-  if (advance)
+  if (advance) {
     for (int k = 0; k < 3; k++) hist[k] = h[k];
+    efriction -= ft.dot(vt) * update->dt;    // work the friction force takes from the particle
+  }
   return ft;
 }
 
@@ -502,12 +511,18 @@ void FixTLSPHDie::post_force(int /*vflag*/)
   if (!update->setupflag) advance_motion();
   update_index();
   for (double &s : fsum) s = 0.0;
-  ncontact = maxpen = 0.0;
+  ncontact = maxpen = estored = 0.0;
+  const bool keep = update->setupflag && prev_read;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (atom->mask[i] & groupbit)
-      contact(i);
-    else
+    if (!(atom->mask[i] & groupbit)) {
       for (int k = 0; k < NCOL; k++) peratom[i][k] = 0.0;
+      continue;
+    }
+    const double fold[3] = {peratom[i][FX], peratom[i][FX + 1], peratom[i][FX + 2]};
+    contact(i);
+    if (keep)    // the restart's forces are those the first step pairs with its own
+      for (int k = 0; k < 3; k++) peratom[i][FX + k] = fold[k];
+    tally_contact_energy(i, fold);
   }
   // work the die does on the particles over the step (trapezoid in the force)
   for (int k = 0; k < 3; k++) {
@@ -520,6 +535,15 @@ void FixTLSPHDie::post_force(int /*vflag*/)
   reduced = fill_reduced = 0;
 }
 
+// energy the contact takes up over the step: the die's work on particle i minus the
+// contact force's work on it, (F_n + F_n+1)/2 . (dD - dx_i), dx_i = dt v(n+1/2)
+void FixTLSPHDie::tally_contact_energy(int i, const double *fold)
+{
+  if (update->setupflag) return;
+  const double *fnew = peratom[i] + FX, *v = atom->v[i], dt = update->dt;
+  for (int k = 0; k < 3; k++) econtact += 0.5 * (fold[k] + fnew[k]) * (step_disp[k] - dt * v[k]);
+}
+
 void FixTLSPHDie::end_of_step()
 {
   write_vtp();
@@ -528,16 +552,21 @@ void FixTLSPHDie::end_of_step()
 /* ----------------------------------------------------------------------
    global vector: 1-3 reaction force on the die (= minus the contact forces on the
    particles), 4-6 die displacement, 7-9 die velocity, 10 work done by the die on the
-   particles, 11 particles in contact, 12 die-fill fraction, 13 max penetration
+   particles, 11 particles in contact, 12 die-fill fraction, 13 max penetration,
+   14 energy taken up by the contact so far (10 minus the contact forces' work on the
+   particles), 15 elastic energy stored in the contact now, 16 friction work so far;
+   14 - 15 - 16 is the energy the normal damping has dissipated
 ------------------------------------------------------------------------- */
 
 void FixTLSPHDie::reduce_tallies()
 {
-  double loc[5] = {fsum[0], fsum[1], fsum[2], ncontact, work}, all[5];
-  MPI_Allreduce(loc, all, 5, MPI_DOUBLE, MPI_SUM, world);
+  double loc[8] = {fsum[0], fsum[1], fsum[2], ncontact, work, econtact, estored, efriction},
+         all[8];
+  MPI_Allreduce(loc, all, 8, MPI_DOUBLE, MPI_SUM, world);
   for (int k = 0; k < 3; k++) global[k] = -all[k];
   global[9] = all[4];
   global[10] = all[3];
+  for (int k = 0; k < 3; k++) global[13 + k] = all[5 + k];
   MPI_Allreduce(&maxpen, &global[12], 1, MPI_DOUBLE, MPI_MAX, world);
   reduced = 1;
 }
@@ -646,17 +675,20 @@ int FixTLSPHDie::unpack_exchange(int nlocal, double *buf)
 
 /* ----------------------------------------------------------------------
    restart: global record = version, face count, D, V, commanded V, work, then per face
-   touched flag and max penetration; per-atom record = length, then the NCOL columns
+   touched flag and max penetration, the last total force, the contact energy and the
+   friction work; per-atom record = length, then the NCOL columns
 ------------------------------------------------------------------------- */
 
 void FixTLSPHDie::write_restart(FILE *fp)
 {
   const int nf = mesh.faces.size();
-  std::vector<double> list(15 + 2 * nf);
+  std::vector<double> list(17 + 2 * nf);
   MPI_Allreduce(&work, &list[11], 1, MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(face_touched.data(), &list[12], nf, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(face_pen.data(), &list[12 + nf], nf, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(fsum_prev, &list[12 + 2 * nf], 3, MPI_DOUBLE, MPI_SUM, world);
+  double en[2] = {econtact, efriction};
+  MPI_Allreduce(en, &list[15 + 2 * nf], 2, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
   list[0] = RESTART_VERSION;
   list[1] = nf;
@@ -691,6 +723,8 @@ void FixTLSPHDie::restart(char *buf)
     face_pen[f] = list[12 + nf + f];
   }
   for (int k = 0; k < 3; k++) fsum_prev[k] = comm->me == 0 ? list[12 + 2 * nf + k] : 0.0;
+  econtact = comm->me == 0 ? list[15 + 2 * nf] : 0.0;
+  efriction = comm->me == 0 ? list[16 + 2 * nf] : 0.0;
   prev_read = 1;
 }
 

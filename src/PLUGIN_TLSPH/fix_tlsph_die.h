@@ -82,10 +82,11 @@ class FixTLSPHDie : public Fix {
   int vtp_every;
   std::string vtp_prefix;
 
-  // tallies of this rank: force on the particles, contacts, max penetration, work
-  double fsum[3], fsum_prev[3], ncontact, maxpen, work;
-  int prev_read = 0;    // 1 from read_restart until the first step: setup keeps fsum_prev
-  double global[13];
+  // tallies of this rank: force on the particles, contacts, max penetration, work done
+  // on the particles; energy taken up by the contact, stored in it now, friction work
+  double fsum[3], fsum_prev[3], ncontact, maxpen, work, econtact, estored, efriction;
+  int prev_read = 0;    // 1 from read_restart until the first step: setup keeps the last forces
+  double global[16];
   int reduced, fill_reduced;
   std::vector<Contact> cand, accepted;
   std::vector<double> rad;    // contact distance R of each local particle, this step
@@ -100,6 +101,7 @@ class FixTLSPHDie : public Fix {
   void find_contacts(const TLSPH::Vec3 &, double);
   void contact(int);
   TLSPH::Vec3 friction(double *, const TLSPH::Vec3 &, double, const TLSPH::Vec3 &, double, int);
+  void tally_contact_energy(int, const double *);
   void reduce_tallies();
   double fill_fraction();
   void write_vtp();

@@ -10,6 +10,9 @@
    At every reneighboring the non-partners within R_i + R_j + skin are kept as candidates;
    in an intact billet every close neighbor is a partner, and the per-step cost is nil.
    A new contact event is a particle that starts touching a non-partner (fold indicator).
+   Energy: the contacts take up -sum_i (F_i,n + F_i,n+1)/2 . dx_i over a step (F_i: the
+   total contact force on i, dx_i = dt v(n+1/2)), the stored part U(delta) of each pair
+   plus what the damping dissipated.
 ------------------------------------------------------------------------- */
 
 #include "fix_tlsph_selfcontact.h"
@@ -36,9 +39,11 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
+static constexpr int RESTART_VERSION = 2;
+
 FixTLSPHSelfContact::FixTLSPHSelfContact(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), Ec(0.0), Hp(1.0), radius(0.0), damping(0.0), state(nullptr),
-    list(nullptr), peratom(nullptr), events(0.0), reduced(0)
+    list(nullptr), peratom(nullptr), events(0.0), econtact(0.0), reduced(0)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -58,7 +63,7 @@ FixTLSPHSelfContact::FixTLSPHSelfContact(LAMMPS *lmp, int narg, char **arg) :
   if (Ec <= 0.0) error->all(FLERR, "Fix tlsph/selfcontact needs the contact stiffness: stiffness E_c");
 
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 6;
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;
@@ -182,9 +187,11 @@ void FixTLSPHSelfContact::post_force(int /*vflag*/)
   const bool advance = !update->setupflag;
   for (double &t : tally) t = 0.0;
 
+  const bool keep = update->setupflag && prev_read;
+  const double dt = update->dt;
   for (int i = 0; i < atom->nlocal; i++) {
     double *pa = peratom[i];
-    const double before = pa[NCONTACT];
+    const double before = pa[NCONTACT], fold[3] = {pa[FX], pa[FX + 1], pa[FX + 2]};
     for (int k = 0; k < NCOL; k++) pa[k] = 0.0;
     if (!(atom->mask[i] & groupbit)) continue;
     const double mi = rmass ? rmass[i] : mass[type[i]];
@@ -206,29 +213,39 @@ void FixTLSPHSelfContact::post_force(int /*vflag*/)
       }
       pa[NCONTACT] += 1.0;
       tally[2] = std::max(tally[2], delta);
+      tally[3] += TLSPH::hertz_energy(Ec, Rs, delta);
     }
+    if (keep)    // the restart's forces are those the first step pairs with its own
+      for (int a = 0; a < 3; a++) pa[FX + a] = fold[a];
+    if (advance)
+      for (int a = 0; a < 3; a++) econtact -= 0.5 * (fold[a] + pa[FX + a]) * dt * v[i][a];
     if (pa[NCONTACT] > 0.0) {
       tally[0] += 1.0;
       tally[1] += pa[NCONTACT];
       if (before == 0.0 && advance) events += 1.0;
     }
   }
+  if (advance) prev_read = 0;
   reduced = 0;
 }
 
 /* ----------------------------------------------------------------------
    global vector: 1 particles in self-contact, 2 self-contacting pairs, 3 new self-contact
-   events so far, 4 largest overlap of the step
+   events so far, 4 largest overlap of the step, 5 energy taken up by the contacts so far,
+   6 elastic energy stored in them now (each pair counted once); 5 - 6 is what the damping
+   has dissipated
 ------------------------------------------------------------------------- */
 
 double FixTLSPHSelfContact::compute_vector(int n)
 {
   if (!reduced) {
-    double loc[3] = {tally[0], tally[1], events}, all[3];
-    MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
+    double loc[5] = {tally[0], tally[1], events, econtact, tally[3]}, all[5];
+    MPI_Allreduce(loc, all, 5, MPI_DOUBLE, MPI_SUM, world);
     global[0] = all[0];
     global[1] = 0.5 * all[1];
     global[2] = all[2];
+    global[4] = all[3];
+    global[5] = 0.5 * all[4];
     MPI_Allreduce(&tally[2], &global[3], 1, MPI_DOUBLE, MPI_MAX, world);
     reduced = 1;
   }
@@ -276,20 +293,28 @@ int FixTLSPHSelfContact::unpack_exchange(int nlocal, double *buf)
   return NCOL;
 }
 
-// restart: the event count (global) and the per-atom columns
+// restart: global record = -version (below any event count of older files), the event
+// count and the contact energy; per-atom record = length, then the NCOL columns
 void FixTLSPHSelfContact::write_restart(FILE *fp)
 {
-  double all = 0.0;
-  MPI_Allreduce(&events, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  double loc[2] = {events, econtact}, list[3];
+  MPI_Allreduce(loc, &list[1], 2, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
-  const int size = sizeof(double);
+  list[0] = -RESTART_VERSION;
+  const int size = 3 * sizeof(double);
   fwrite(&size, sizeof(int), 1, fp);
-  fwrite(&all, sizeof(double), 1, fp);
+  fwrite(list, sizeof(double), 3, fp);
 }
 
 void FixTLSPHSelfContact::restart(char *buf)
 {
-  events = comm->me == 0 ? ((double *) buf)[0] : 0.0;
+  const auto *list = (double *) buf;
+  if (static_cast<int>(-list[0]) != RESTART_VERSION)
+    error->all(FLERR, "Fix tlsph/selfcontact: restart record version {}, this plugin reads {}",
+               list[0] < 0.0 ? static_cast<int>(-list[0]) : 1, RESTART_VERSION);
+  events = comm->me == 0 ? list[1] : 0.0;
+  econtact = comm->me == 0 ? list[2] : 0.0;
+  prev_read = 1;
 }
 
 int FixTLSPHSelfContact::pack_restart(int i, double *buf)

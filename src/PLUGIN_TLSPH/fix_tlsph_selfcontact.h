@@ -47,9 +47,11 @@ class FixTLSPHSelfContact : public Fix {
   std::vector<double> rad;                    // contact radius R of local and ghost atoms
   std::vector<int> first, cand;               // non-partner candidates of each owned atom
   double events;                              // new self-contacts so far (this rank)
-  double tally[3];                            // particles in contact, pairs x 2, max overlap
-  double global[4];
+  double econtact;                            // energy taken up by the contacts (this rank)
+  double tally[4];    // particles in contact, pairs x 2, max overlap, stored energy x 2
+  double global[6];
   int reduced;
+  int prev_read = 0;    // 1 from read_restart until the first step: setup keeps the last forces
 
   void update_radii();
   void build_candidates();

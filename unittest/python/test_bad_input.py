@@ -277,6 +277,8 @@ CASES = [
     case("restart_state_layout", "tlsph/state", None, ["layout version 99", "reads version"],
          script="state_layout"),
     case("restart_die_record", "tlsph/die", None, ["restart record version 7"], script="die_record"),
+    case("restart_selfcontact_record", "tlsph/selfcontact", None,
+         ["restart record version 1", "reads 2"], script="selfcontact_record"),
     case("restart_integrate_record", "tlsph/integrate", None, ["record version 99", "reads version 1"],
          script="integrate_record"),
     case("restart_die_other_mesh", "tlsph/die", None, ["restart file has a die with 8 faces", "has 2"],
@@ -288,13 +290,15 @@ CASES = [
 RESULTS = {}
 
 RESTART_WRITE = BASE.format(**{**GOOD, "coeff": f"1 1 {STEEL} strength j2 0.5 0.002",
-                               "extra": DIE + "friction 0.2\nvelocity all set 0 0 -1\ntimestep 1e-5",
+                               "extra": DIE + "friction 0.2\n" + SC + "stiffness 80\n"
+                                        "velocity all set 0 0 -1\ntimestep 1e-5",
                                "nrun": "5\nwrite_restart w.restart"})
 RESTART_READ = """
 read_restart w.restart
 comm_modify vel yes
 fix state all tlsph/state
 fix die all tlsph/die {stl} stiffness 80 friction 0.2
+fix sc all tlsph/selfcontact stiffness 80
 fix int all tlsph/integrate
 run 5
 """
@@ -328,9 +332,14 @@ def scripted(c, tmp_path):
         patch(rst, struct.pack("<i", 64) + struct.pack("<dd", 7.0, 6.0),
               struct.pack("<i", 64) + struct.pack("<dd", 7.0, 99.0))
     elif c["script"] == "die_record":
-        # fix tlsph/die global record: int size (15 + 2 x 8 faces) x 8, then version 2, 8 faces
-        patch(rst, struct.pack("<i", 248) + struct.pack("<dd", 2.0, 8.0),
-              struct.pack("<i", 248) + struct.pack("<dd", 7.0, 8.0))
+        # fix tlsph/die global record: int size (17 + 2 x 8 faces) x 8, then version 3, 8 faces
+        patch(rst, struct.pack("<i", 264) + struct.pack("<dd", 3.0, 8.0),
+              struct.pack("<i", 264) + struct.pack("<dd", 7.0, 8.0))
+    elif c["script"] == "selfcontact_record":
+        # fix tlsph/selfcontact global record: int size 24, then -version 2, 0 events: the
+        # record of an older plugin (size 8, the event count first)
+        patch(rst, struct.pack("<i", 24) + struct.pack("<dd", -2.0, 0.0),
+              struct.pack("<i", 24) + struct.pack("<dd", 0.0, 0.0))
     elif c["script"] == "integrate_record":
         # fix tlsph/integrate global record: int size 24, then version 1, no forces, no limit
         patch(rst, struct.pack("<i", 24) + struct.pack("<ddd", 1.0, 0.0, 0.0),

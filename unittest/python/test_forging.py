@@ -6,7 +6,8 @@ Checks per case: LAMMPS ran to the requested stroke without NaN and without losi
 particles; the press force builds up from zero while the die closes and is of the size a
 yield-stress estimate gives; every output file is written; the dump and the die maps
 load in OVITO with the documented properties; the stability numbers of issue 8 (NaN, lost
-particles, det F, die overlap, particle speed, die work and energy) are in the summary.
+particles, det F, die overlap, particle speed, die work and energy) are in the summary,
+and the dies' work balances the billet's energy plus the contact energy within 2 %.
 """
 import math
 import sys
@@ -74,6 +75,9 @@ def test_case_runs_the_first_percent_of_its_stroke(forging_run, name):
     assert st["max_overlap_vtp_mm"] <= st["max_overlap_mm"] * (1 + 1e-5)   # printed %.6g
     assert st["speed_ok"] and st["max_particle_speed"] > 0
     assert st["work_dies_J"] > 0 and st["energy_sum_J"] > 0
+    # energy balance (issue 8): die work = billet energy + what the contacts took up
+    assert st["contact_energy_J"] > 0
+    assert abs(st["energy_balance_rel_error"]) < 0.02, st
 
 
 @pytest.mark.parametrize("name", CASES)

@@ -49,7 +49,8 @@ write_dump all custom final.dump id x y z vx vy vz f_state[*] f_top[*] f_low[*] 
     modify format float %.17g
 print "GLOBAL $(f_top[3]:%.17g) $(f_top[6]:%.17g) $(f_top[10]:%.17g) $(f_low[3]:%.17g) &
 $(f_low[10]:%.17g) $(f_reset[1]) $(f_reset[2]) $(f_reset[3]) $(f_sc[3]) &
-$(c_en[1]:%.17g) $(c_en[2]:%.17g) $(c_en[3]:%.17g) $(c_en[4]:%.17g) $(c_en[5]:%.17g)"
+$(c_en[1]:%.17g) $(c_en[2]:%.17g) $(c_en[3]:%.17g) $(c_en[4]:%.17g) $(c_en[5]:%.17g) &
+$(f_top[14]:%.17g) $(f_low[14]:%.17g) $(f_top[16]:%.17g) $(f_sc[5]:%.17g) $(c_en[6]:%.17g)"
 """
 FULL = header(box="-2 10 -2 10 -2 16", region="0 7 0 7 0 11", coeff=SOLID) + FIXES + \
     f"restart {EVERY} rst.*\nrun {NSTEPS}\n" + FINAL
@@ -160,6 +161,17 @@ def test_continued_run_tallies_are_exact(runs):
     # total force to the restart file): before, 3e-8 to 2e-7 and 6e-11 to 3e-10 relative
     ga, gb = runs["ga"], runs["gb"]
     np.testing.assert_allclose(gb[[2, 4, 13]], ga[[2, 4, 13]], rtol=1e-12)
+    # the dies' contact energies and friction work and the self-contact energy too
+    np.testing.assert_allclose(gb[14:18], ga[14:18], rtol=1e-12)
+
+
+def test_energy_balance_closes(runs):
+    # work of both dies = billet energy (kinetic, elastic, plastic, viscous, hourglass)
+    # + the energy the die and self contacts took up; the block starts at rest
+    g = runs["ga"]
+    work, contact, billet = g[2] + g[4], g[14] + g[15] + g[17], g[18]
+    assert g[16] > 0 and contact > 0.01 * work    # friction and contact took their part
+    assert abs(work - contact - billet) < 2e-3 * work, (work - contact - billet) / work    # measured 1.7e-5
 
 
 CFL_FULL = FULL.replace("fix int all tlsph/integrate", "fix int all tlsph/integrate cfl 0.3")

@@ -8,14 +8,14 @@ hourglass 0, viscosity q1 0). Each reports: NaN/Inf, particles lost, particles w
 particle speed against a stated bound, and the energy balance
 
     external work = kinetic + elastic + plastic + viscous + hourglass + fracture work
+                    + contact energy
 
-(compute tlsph/energy; external work = the die's contact work f_die[10] or the work of the
-prescribed boundary motion), as the mismatch relative to the largest energy term; the
-fracture work is compute tlsph/energy column 7 (the stored energy broken bonds take with
-them, in its sum column 6). The contact energy of the Hertz law and the friction
-dissipation are not tallied by fix tlsph/die (doc/fix_tlsph_die.rst); the cases that count
-the balance (closed) have none of them at the end of the run, the others report the
-mismatch without asserting it. Each case also reports the largest hourglass error (compute
+(compute tlsph/energy; external work = the dies' work f_die[10] or the work of the
+prescribed boundary motion; contact energy = what the die contacts took up, f_die[14]:
+stored penalty energy and damping), as the mismatch relative to the largest energy term;
+the fracture work is compute tlsph/energy column 7 (the stored energy broken bonds take
+with them, in its sum column 6). Every case asserts the balance to 2 %. Each case also
+reports the largest hourglass error (compute
 tlsph/hgerror, every step) and, where it uses resets, how many there were and where (the
 per-particle reset count of fix tlsph/state at the end: min, max, mean, and the box of the
 particles with the most).
@@ -69,8 +69,9 @@ fix die all tlsph/die plane.stl stiffness {Ec}
 fix int all tlsph/integrate cfl 0.3
 variable pen equal f_die[13]
 fix pen all ave/time 1 1 1 v_pen file pen.txt
-""" + ENERGY.format(extra="f_die[10] f_die[11]") + f"thermo 20\nrun {steps}\n"
-    return s, dict(vbound=400.0, closed=True, external="f_die[10]", stl=True)
+""" + ENERGY.format(extra="f_die[10] f_die[11] f_die[14]") + f"thermo 20\nrun {steps}\n"
+    return s, dict(vbound=400.0, closed=True, external="f_die[10]", contact="f_die[14]",
+                   stl=True)
 
 
 def tension(full):
@@ -143,9 +144,11 @@ timestep 5e-5
 variable pen equal "f_low[13]*(f_low[13]>f_top[13]) + f_top[13]*(f_top[13]>=f_low[13])"
 fix pen all ave/time 1 1 1 v_pen file pen.txt
 variable wdie equal f_low[10]+f_top[10]
-""" + ENERGY.format(extra="v_wdie f_reset[1] f_reset[2]") + f"thermo 20\nrun {steps}\n" + \
+variable econ equal f_low[14]+f_top[14]
+""" + ENERGY.format(extra="v_wdie v_econ f_reset[1] f_reset[2]") + f"thermo 20\nrun {steps}\n" + \
         "write_dump all custom resets.dump id x y z f_state[24] modify format float %.15g\n"
-    return s, dict(vbound=50.0, closed=False, external="v_wdie", stl=True, resets=True)
+    return s, dict(vbound=50.0, closed=True, external="v_wdie", contact="v_econ", stl=True,
+                   resets=True)
 
 
 CASES = {"impact_300ms": impact, "impact_300ms_Ec200": lambda full: impact(full, 200), "tension_separation": tension, "vibration": vibration,
@@ -178,12 +181,14 @@ def measure(name, run, opts):
         wext = th[opts["external"]][-1]
     else:
         wext = 0.0
+    contact = float(th[opts["contact"]][-1]) if "contact" in opts else 0.0
     scale = max(np.abs(e).max(), abs(wext), 1e-300)
     res["energy"] = dict(initial=float(e0), final=float(e[-1]), external_work=float(wext),
                          kinetic=float(th["c_en[1]"][-1]), elastic=float(th["c_en[2]"][-1]),
                          plastic=float(th["c_en[3]"][-1]), viscous=float(th["c_en[4]"][-1]),
                          hourglass=float(th["c_en[5]"][-1]), fracture=float(th["c_en[7]"][-1]),
-                         mismatch=float((e[-1] - e0 - wext) / scale), closed=opts["closed"])
+                         contact=contact, mismatch=float((e[-1] - e0 + contact - wext) / scale),
+                         closed=opts["closed"])
     if "angmom" in opts:
         L = th[opts["angmom"]]
         res["angmom_drift"] = float(np.abs(L - L[0]).max() / abs(L[0]))

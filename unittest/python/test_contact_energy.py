@@ -1,0 +1,131 @@
+"""Contact energy of fix tlsph/die and fix tlsph/selfcontact (issue 8): the work a die does
+on the billet equals the change of the billet's energy plus the energy the contact takes
+up (column 14 of the die, 5 of the self-contact): stored penalty energy (15 / 6), damping
+and friction (16).
+
+Oracles:
+- without damping or friction the contact is conservative: the energy it takes up from
+  the trapezoid of force x displacement equals the closed-form stored energy U(delta)
+  at every step, also past delta_s = 0.1 l0 where the law stiffens (200 m/s impact);
+  billet energy + U stays constant;
+- with damping the contact energy exceeds the stored one by what the damping took;
+- a block pressed and sheared between two dies with friction, plasticity, viscosity and
+  hourglass control: sum of die work = billet energy change + contact energies, on 1 and
+  2 ranks alike; the friction work is positive.
+"""
+import numpy as np
+import pytest
+
+import stlgen
+from conftest import STEEL, header, lmp
+
+EC = 80.0
+
+
+def history(path):
+    return np.loadtxt(path, comments="#")
+
+
+def rebound_script(v, damping, steps):
+    return header(box="-2 6 -2 6 -2 6", region="0 3 0 3 0 3") + f"""
+displace_atoms all move 0 0 0.6 units box
+fix die all tlsph/die plane.stl stiffness {EC} damping {damping}
+velocity all set 0 0 -{v}
+fix int all tlsph/integrate cfl 0.3
+compute e all tlsph/energy
+fix hist all ave/time 1 1 1 c_e[6] f_die[10] f_die[13] f_die[14] f_die[15] f_die[16] file hist.txt format " %.15g"
+run {steps}
+"""
+
+
+# measured: |contact - stored| 1.1e-4 and 1.3e-3 of the kinetic energy; billet + stored
+# 7e-5 and 2.9e-3 (at 200 m/s the billet's own tally drifts 2.6e-3 over the impact)
+@pytest.mark.parametrize("v,tol", [(5.0, 5e-4), (200.0, 5e-3)])
+def test_conservative_contact_energy_is_the_stored_energy(tmp_path, v, tol):
+    stlgen.write_ascii(tmp_path / "plane.stl", stlgen.plane())
+    lmp(rebound_script(v, 0.0, 3000 if v < 50 else 600), tmp_path)
+    h = history(tmp_path / "hist.txt")
+    e, w, pen, ec, es, ef = h[:, 1:].T
+    e0 = e[0]
+    assert np.all(w == 0) and np.all(ef == 0)    # fixed die, no friction
+    assert es.max() > 0.3 * e0    # the contact held a good part of the energy
+    if v > 50:
+        assert pen.max() > 0.1    # past delta_s = 0.2 R = 0.1 mm: the stiffened branch
+    assert np.abs(ec - es).max() < tol * e0, np.abs(ec - es).max() / e0
+    assert np.abs(e + es - e0).max() < tol * e0, np.abs(e + es - e0).max() / e0
+    assert es[-1] == 0 and abs(ec[-1]) < tol * e0    # rebounded: nothing left in the contact
+
+
+def test_damped_contact_dissipates(tmp_path):
+    stlgen.write_ascii(tmp_path / "plane.stl", stlgen.plane())
+    lmp(rebound_script(5.0, 0.5, 3000), tmp_path)
+    h = history(tmp_path / "hist.txt")
+    e, w, pen, ec, es, ef = h[:, 1:].T
+    e0 = e[0]
+    assert es[-1] == 0 and ec[-1] > 0.05 * e0    # it left, the damping kept energy
+    assert np.all(ec - es > -1e-3 * e0)    # the damping never gives energy back
+    assert np.abs(e + ec - e0).max() < 2e-3 * e0, np.abs(e + ec - e0).max() / e0
+
+
+PRESS = header(box="-4 12 -4 12 -2 8", region="0 5 0 5 0 3",
+               coeff=STEEL + " skr 2.01 strength j2 0.5 0.002 viscosity 0.6 0 hourglass 10") + f"""
+displace_atoms all move 0 0 0.5 units box
+fix low all tlsph/die plane.stl translate 2 2 0 stiffness {EC} damping 0.5 friction 0.3
+fix top all tlsph/die plane.stl translate 2 2 4 stiffness {EC} damping 0.5 friction 0.3 &
+    velocity 3 0 -8
+fix int all tlsph/integrate cfl 0.3
+compute e all tlsph/energy
+variable w equal f_low[10]+f_top[10]
+variable ec equal f_low[14]+f_top[14]
+variable ef equal f_low[16]+f_top[16]
+variable es equal f_low[15]+f_top[15]
+fix hist all ave/time 10 1 10 c_e[6] v_w v_ec v_es v_ef file hist.txt format " %.15g"
+run 1500
+"""
+
+
+def test_press_and_shear_energy_balance_on_1_and_2_ranks(tmp_path):
+    res = {}
+    for n in (1, 2):
+        d = tmp_path / f"np{n}"
+        d.mkdir()
+        stlgen.write_ascii(d / "plane.stl", stlgen.plane(half=10.0, n=4))
+        lmp(PRESS, d, np_ranks=n)
+        res[n] = history(d / "hist.txt")
+    h = res[1]
+    e, w, ec, es, ef = h[:, 1:].T
+    assert w[-1] > 0 and ef[-1] > 0.01 * w[-1]    # pressed and sheared, friction worked
+    assert np.all(ec - es - ef > -1e-3 * w[-1])    # damping dissipates
+    bal = (w - ec - (e - e[0])) / w[-1]
+    assert np.abs(bal).max() < 1e-3    # measured 3.5e-5
+    np.testing.assert_allclose(res[2][:, 1:], h[:, 1:], rtol=1e-8, atol=1e-12 * w[-1])
+
+
+# two elastic blocks, 2.5 mm apart (not bonded), collide head-on at 2 x 5 m/s
+SELF = header(box="-2 10 -2 6 -2 6", region="0 3 0 3 0 3") + """
+region b block 4.9 8.1 -0.1 3.1 -0.1 3.1 units box
+create_atoms 1 region b
+group b region b
+displace_atoms b move 0.5 0 0 units box
+group a subtract all b
+fix sc all tlsph/selfcontact stiffness 80 {extra}
+velocity a set 5 0 0
+velocity b set -5 0 0
+fix int all tlsph/integrate cfl 0.3
+compute e all tlsph/energy
+fix hist all ave/time 1 1 1 c_e[6] f_sc[2] f_sc[5] f_sc[6] file hist.txt format " %.15g"
+run 6000
+"""
+
+
+@pytest.mark.parametrize("damping", [0.0, 0.5])
+def test_selfcontact_energy(tmp_path, damping):
+    lmp(SELF.format(extra=f"damping {damping}"), tmp_path)
+    e, pairs, ec, es = history(tmp_path / "hist.txt")[:, 1:].T
+    e0 = e[0]
+    assert pairs.max() == 16 and es.max() > 0.3 * e0 and es[-1] == 0    # touched, apart
+    assert np.abs(e + ec - e0).max() < 1e-3 * e0, np.abs(e + ec - e0).max() / e0
+    if damping == 0.0:
+        assert np.abs(ec - es).max() < 1e-3 * e0
+    else:
+        assert ec[-1] > 0.05 * e0 and np.all(ec - es > -1e-3 * e0)
