@@ -87,6 +87,12 @@ void FixTLSPHIntegrate::init()
   pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
   if (cfl > 0.0 && !pair) error->all(FLERR, "Fix tlsph/integrate cfl requires pair_style tlsph");
   if (cfl > 0.0) pair->request_damping_dt();
+  if (cfl == 0.0 && pair && pair->has_damping() && comm->me == 0 &&
+      !modify->get_fix_by_style("^tlsph/reset$").empty())
+    error->warning(FLERR, "Fix tlsph/integrate: fixed time step with fix tlsph/reset and "
+                          "viscosity or hourglass control; after resets in compressed material "
+                          "these forces stiffen beyond the step's damping limit, which only "
+                          "'cfl' follows");
   reset_dt();
 }
 

@@ -277,6 +277,13 @@ double PairTLSPH::init_one(int i, int j)
   return cut;
 }
 
+bool PairTLSPH::has_damping() const
+{
+  for (const auto &t : mat)
+    if (t.set && (t.q1 > 0.0 || t.q2 > 0.0 || t.Hg > 0.0)) return true;
+  return false;
+}
+
 // support radius of atom i: skr x particle spacing, spacing = volume^(1/dim)
 double PairTLSPH::support_radius(int i) const
 {
@@ -780,13 +787,12 @@ template <int FL> void PairTLSPH::eval()
         const double r2 = dx.squaredNorm();
         if (FL & VISC) {
           const double mj = rmass ? rmass[j] : mass[type[j]];
+          double rate = 0.0;
           const Vec3 fv = viscosity_force(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0,
-                                          m.q1, m.q2);
+                                          m.q1, m.q2, damp_dt ? &rate : nullptr);
           fij += fv;
           if ((FL & OUT) && advance) work_viscous += dt * fv.dot(dv);
-          if (damp_dt)
-            damp += (viscosity_damping(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0, m.q1,
-                                       m.q2) / r2) * dx * dx.transpose();
+          if (damp_dt) damp += rate * dx * dx.transpose();
         }
         if (FL & HG) {
           const Vec3 fh = hg_plastic

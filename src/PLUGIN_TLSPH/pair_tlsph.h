@@ -49,6 +49,7 @@ class PairTLSPH : public Pair {
   double stable_dt() const { return dt_crit; }    // this rank's CFL limit l0/(c + |v|)
   double damping_dt() const { return dt_damp; }   // this rank's limit of the damping forces
   void request_damping_dt() { damping_requested = true; }    // measured only when asked
+  bool has_damping() const;    // some type has viscosity or hourglass control
   bigint nbad_total() const { return nbad_all; }
   FixTLSPHState *state;
 

@@ -19,24 +19,20 @@ namespace TLSPH {
 // vol_i = m_i / rho_i the current volume of i. Acts only on approaching pairs
 // (dv . dx < 0) as Eq. 14 says; repulsive along dx. With Pi = eta (-q1 c + q2 eta) / rho_i
 // the force -m_i m_j Pi grad_i W / 2 is vol_i m_j (-q1 c + q2 eta) (eta / r) dw dx / 2.
+// With rate, also its damping rate over r^2 for the step limit, for every bond: the force
+// on i per unit approach speed along the bond (the tangent in the q2 term) over r^2,
+// 0.5 vol_i m_j (q1 c + 2 q2 abs(eta)) h abs(dw) / (r (r^2 + 0.01 h^2)).
 inline Vec3 viscosity_force(const Vec3 &dx, const Vec3 &dv, double r2, double dw, double h,
-                            double vol_i, double mj, double c, double q1, double q2)
+                            double vol_i, double mj, double c, double q1, double q2,
+                            double *rate = nullptr)
 {
   const double vr = dv.dot(dx);
-  if (vr >= 0.0) return Vec3::Zero();
-  const double r = std::sqrt(r2);
-  const double eta_r = h * vr / ((r2 + 0.01 * h * h) * r);    // eta_ij of Eq. 14, over r
-  return (0.5 * vol_i * mj * (-q1 * c + q2 * eta_r * r) * eta_r * dw) * dx;
-}
-
-// Damping rate of viscosity_force: its force on i per unit approach speed along the bond,
-// 0.5 vol_i m_j (q1 c + 2 q2 eta) h |dw| r / (r^2 + 0.01 h^2) (the tangent in the q2 term).
-inline double viscosity_damping(const Vec3 &dx, const Vec3 &dv, double r2, double dw, double h,
-                                double vol_i, double mj, double c, double q1, double q2)
-{
-  const double den = r2 + 0.01 * h * h;
-  const double eta = h * std::fabs(std::fmin(dv.dot(dx), 0.0)) / den;    // abs(eta_ij)
-  return 0.5 * vol_i * mj * (q1 * c + 2.0 * q2 * eta) * h * std::fabs(dw) * std::sqrt(r2) / den;
+  if (vr >= 0.0 && !rate) return Vec3::Zero();
+  const double r = std::sqrt(r2), inv = 1.0 / ((r2 + 0.01 * h * h) * r);
+  const double eta_r = vr < 0.0 ? h * vr * inv : 0.0;    // eta_ij of Eq. 14, over r
+  const double half = 0.5 * vol_i * mj * dw;
+  if (rate) *rate = -half * (q1 * c - 2.0 * q2 * eta_r * r) * h * inv;
+  return (half * (-q1 * c + q2 * eta_r * r) * eta_r) * dx;
 }
 
 // Hourglass control, Eq. 16-18, this side's half: error of the ideal separation F_i X_ij
