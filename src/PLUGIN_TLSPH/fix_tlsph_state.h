@@ -26,7 +26,9 @@ class FixTLSPHState : public Fix {
     NRESET = 23,      // number of reference resets this particle took part in
     TEMP = 24,        // temperature (Johnson-Cook softening, plastic heating)
     NBROKEN = 25,     // number of broken bonds (their partner tags follow the active ones)
-    NSTATE = 26
+    HGPREV = 26,      // total hourglass force on the particle in the last step (3), kept
+                      // only for the trapezoid of the hourglass work
+    NSTATE = 29
   };
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {
@@ -35,8 +37,7 @@ class FixTLSPHState : public Fix {
     B_G = 2,     // corrected gradient g_ij = V_j M_i^-T grad W(X_ij)  (3)
     B_DX = 5,    // reference separation X_ij = X_j - X_i (3)
     B_V = 8,     // partner volume V_j
-    B_FH = 9,    // this side's hourglass bond force of the previous step (3), for its work
-    NBOND = 12
+    NBOND = 9
   };
 
   FixTLSPHState(class LAMMPS *, int, char **);

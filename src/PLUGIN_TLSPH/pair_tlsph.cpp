@@ -59,6 +59,7 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
   manybody_flag = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
   comm_forward = 1;    // plastic strain of ghosts, for the failure criterion
+  comm_reverse = 3;    // hourglass force on ghosts, for the hourglass work
   cut_factor = 1.5;
 }
 
@@ -398,10 +399,7 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
       b[BCol::B_V] = st[j][Col::VOL0];
       b[BCol::B_W] = st[j][Col::VOL0] * kernel.w(r, h);
       b[BCol::B_DW] = kernel.dw(r, h);
-      for (int k = 0; k < 3; k++) {
-        b[BCol::B_DX + k] = dX[k];
-        b[BCol::B_FH + k] = 0.0;
-      }
+      for (int k = 0; k < 3; k++) b[BCol::B_DX + k] = dX[k];
       state->partner[i][n++] = tag[j];
     });
     state->npartner[i] = n;
@@ -544,7 +542,7 @@ template <size_t... FL> constexpr auto PairTLSPH::eval_table(std::index_sequence
 void PairTLSPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  seed_hg = !state->built;    // a setup seeds the previous hourglass force of new bonds only
+  seed_hg = !state->built;    // a setup seeds the last hourglass force only when it builds
   if (!state->built) build_partners();
   else if (neighbor->ago == 0) resolve_partners();
   if (spacing_stale || neighbor->ago == 0) refresh_spacing();    // V0 or atom order changed
@@ -595,6 +593,37 @@ int PairTLSPH::pack_forward_comm(int n, int *list, double *buf, int, int *)
 void PairTLSPH::unpack_forward_comm(int n, int first, double *buf)
 {
   for (int k = 0; k < n; k++) state->state[first + k][Col::EPSP] = buf[k];
+}
+
+int PairTLSPH::pack_reverse_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < 3 * n; k++) buf[k] = hgforce[3 * first + k];
+  return 3 * n;
+}
+
+void PairTLSPH::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  for (int k = 0; k < n; k++)
+    for (int c = 0; c < 3; c++) hgforce[3 * list[k] + c] += buf[3 * k + c];
+}
+
+// hourglass work by the trapezoid rule over the step: the hourglass forces on the
+// particles went from F(n) to F(n+1) while x moved by dt v(n+1/2), so the work they did
+// is dt (F(n) + F(n+1))/2 . v(n+1/2); the energy they took is minus that. Per particle
+// (after the ghosts' shares come home), not per bond: 3 doubles per particle of history.
+void PairTLSPH::tally_hourglass_work(bool advance)
+{
+  comm->reverse_comm(this);
+  double **v = atom->v, **st = state->state;
+  const double dt = update->dt;
+  for (int i = 0; i < atom->nlocal; i++) {
+    double *prev = &st[i][Col::HGPREV];
+    const double *now = &hgforce[3 * i];
+    if (advance)
+      for (int k = 0; k < 3; k++) work_hourglass -= 0.5 * dt * (prev[k] + now[k]) * v[i][k];
+    if (advance || seed_hg)
+      for (int k = 0; k < 3; k++) prev[k] = now[k];
+  }
 }
 
 // remove the bonds listed in gone (ascending) from i's active list; their tags join the
@@ -682,6 +711,7 @@ template <int FL> void PairTLSPH::eval()
   std::vector<Vec3> sep(PAIRWISE ? state->maxpartner : 0), rel(sep.size());
   bigint nbroken = 0;
   if (FL & OUT) energy_elastic = 0.0;
+  if ((FL & OUT) && (FL & HG)) hgforce.assign(3 * (nlocal + atom->nghost), 0.0);
 
   for (int i = 0; i < nlocal; i++) {
     const int n = state->npartner[i];
@@ -801,14 +831,11 @@ template <int FL> void PairTLSPH::eval()
           fij += fh;
           if (damp_dt && hg_plastic)
             damp += (hourglass_viscous_damping(dX, hgc * b[BCol::B_W]) / r2) * dx * dx.transpose();
-          // its work by the trapezoid rule: x moved by dt v(n+1/2) while the force went
-          // from f(n) to f(n+1); the previous force is kept with the bond (only for the tally)
-          if (FL & OUT) {
-            double *fho = state->bond[i] + p * NBOND + BCol::B_FH;
-            if (advance) work_hourglass += 0.5 * dt * (Vec3(fho[0], fho[1], fho[2]) + fh).dot(dv);
-            if (advance || seed_hg)
-              for (int k = 0; k < 3; k++) fho[k] = fh[k];
-          }
+          if (FL & OUT)    // for its work (tally_hourglass_work)
+            for (int k = 0; k < 3; k++) {
+              hgforce[3 * i + k] += fh[k];
+              hgforce[3 * j + k] -= fh[k];
+            }
         }
         if (FL & OUT) {
           hg_num += b[BCol::B_W] * (F * dX - dx).norm() / dX.norm();
@@ -839,6 +866,7 @@ template <int FL> void PairTLSPH::eval()
   }
   dt_crit = dtmin;
   dt_damp = dtdamp;
+  if ((FL & OUT) && (FL & HG)) tally_hourglass_work(advance);
   report_bad(bad, "det F <= 0 (no stress force applied)");
 }
 

@@ -66,7 +66,8 @@ class PairTLSPH : public Pair {
   std::vector<TLSPH::Material> mat;    // per type, 1-based
   class NeighList *list_build;         // occasional full list used to build partners
   int output_requested, nmax_out;
-  bool seed_hg;    // this force computation built the partners (B_FH not yet set)
+  bool seed_hg;    // this force computation built the partners (no last hourglass force)
+  std::vector<double> hgforce;    // hourglass force on local and ghost atoms, this step (3)
   double dt_crit, dt_damp;
   bool damping_requested;    // a CFL-adaptive integrator uses damping_dt (reset at init)
   bigint nbad_all;
@@ -81,6 +82,9 @@ class PairTLSPH : public Pair {
   double fracture_energy(int i, const TLSPH::Mat3 &s, double e) const;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  void tally_hourglass_work(bool advance);
   void resolve_partners();
   bool correct_gradients(int i);
   static bool well_shaped(const TLSPH::Mat3 &M, int n, int dim);
