@@ -50,7 +50,9 @@ SANITIZE_HOST ?= pypi
 sanitize: $(HOSTS_ENV)
 	tools/sanitize.sh $(SANITIZE_HOST)
 
-# the stability suite in full (long) mode on 1 and 2 ranks; numbers in build/stability/summary.json
+# the stability suite in full (long) mode on 1 and 2 ranks, with the four forging cases over
+# their whole stroke (2 ranks, about an hour on 2 cores); numbers in build/stability/summary.json
+# and build/forging/CASE-quick/summary.json, tables in doc/stability.md
 stability: build-pypi
 	@rc=0; TLSPH_STABILITY_FULL=1 TLSPH_HOST=pypi TLSPH_BUILD_DIR=$(CURDIR)/build/pypi \
 	  $(TLSPH_CACHE)/venv-pypi/bin/python -m pytest -q -rxX unittest/python/test_stability.py \

@@ -43,6 +43,7 @@ sys.path.insert(0, str(ROOT / "unittest" / "python"))
 sys.path.insert(0, str(ROOT / "bench"))
 import bench  # noqa: E402
 import stlgen  # noqa: E402
+from plate_mode import velocity_variables  # noqa: E402
 
 # the paper's Table 4 values (and the plugin's defaults for what the table does not set)
 TABLE4 = dict(skr=2.01, q1=0.6, Hg=10.0, up=0.5, Ec=80.0, cfl=0.3, kernel="wendland")
@@ -237,10 +238,6 @@ class Plate(Scene):
         ny, KL, L, H = p["ny"], self.KL, self.L, self.H
         dx = H / ny
         nx = int(round(L / dx))
-        M, N = np.sin(KL) + np.sinh(KL), np.cos(KL) + np.cosh(KL)
-        Q = 2.0 * (np.cos(KL) * np.sinh(KL) - np.sin(KL) * np.cosh(KL))
-        amp = self.VF * self.c_s / Q
-        ch, sh = "0.5*(exp(v_k*x)+exp(-v_k*x))", "0.5*(exp(v_k*x)-exp(-v_k*x))"
         return f"""units si
 dimension 2
 boundary s s p
@@ -261,8 +258,7 @@ group clamp region clamp
 group plate subtract all clamp
 region tip block {(nx - 1) * dx} INF INF INF INF INF units box
 group tip region tip
-variable k equal {KL / L:.17g}
-variable vy atom "{amp:.17g}*({M:.17g}*(cos(v_k*x)-{ch})-{N:.17g}*(sin(v_k*x)-{sh}))"
+{velocity_variables(KL, L, self.VF * self.c_s)}
 velocity plate set 0 v_vy 0
 fix integ plate tlsph/integrate cfl {p['cfl']}
 variable t equal f_integ[2]

@@ -45,13 +45,38 @@ if summary.exists():
     lines.append("")
     lines.append("Energy terms at the end (J): ")
     lines.append("")
-    lines.append("| case | host | mode | ranks | external work | kinetic | elastic | plastic | viscous | hourglass | fracture |")
-    lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    lines.append("| case | host | mode | ranks | external work | kinetic | elastic | plastic | viscous | hourglass | fracture | contact |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for key in sorted(data):
         r, e = data[key], data[key]["energy"]
         lines.append(f"| {key.split('.')[0]} | {r.get('host', '-')} | {r['mode']} | {r['ranks']} | {e['external_work']:.4g} | "
                      f"{e['kinetic']:.4g} | {e['elastic']:.4g} | {e['plastic']:.4g} | "
-                     f"{e['viscous']:.4g} | {e['hourglass']:.4g} | {fmt(e.get('fracture'), '{:.4g}')} |")
+                     f"{e['viscous']:.4g} | {e['hourglass']:.4g} | {fmt(e.get('fracture'), '{:.4g}')} | "
+                     f"{fmt(e.get('contact'), '{:.4g}')} |")
+forging = [(c, ROOT / "build" / "forging" / f"{c}-quick" / "summary.json")
+           for c in ("pipe", "yoke", "fourarm", "crank")]
+forging = [(c, json.loads(f.read_text())) for c, f in forging if f.exists()]
+if forging:
+    lines += ["", "Forging cases over the whole stroke (examples/forging, quick resolution; "
+              "`stability` of build/forging/CASE-quick/summary.json; W = the dies' work, "
+              "E = the billet's energy, E_c = the energy the contacts took up):", "",
+              "| case | host | ranks | particles | steps | stroke | resets | NaN/Inf | lost | "
+              "det F <= 0 | min det F | max overlap / l0 | v max (bound) m/s | W (J) | E (J) | "
+              "E_c (J) | friction (J) | (W - E - E_c) / W | wall s |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for c, r in forging:
+        st = r["stability"]
+        fr = (st.get("energy_terms_J") or {}).get("friction")
+        bal = st["energy_balance_rel_error"] if st.get("contact_energy_J") is not None else None
+        lines.append(
+            f"| {c} | {r['host']} | {r['mpi_ranks']} | {r['particles']} | {r['steps']} | "
+            f"{r['stroke_pct']:.0f} % | {st['resets']} | {'YES' if st['nan_or_inf'] else 'no'} | "
+            f"{st['particles_lost']} | {st['detF_nonpositive_end']} | {st['min_detF_end']:.3f} | "
+            f"{fmt(st['max_overlap_over_l0'])} | {fmt(st['max_particle_speed'], '{:.4g}')} "
+            f"({st['speed_bound']:g}) | {fmt(st['work_dies_J'], '{:.1f}')} | "
+            f"{fmt(st['energy_sum_J'], '{:.1f}')} | {fmt(st.get('contact_energy_J'), '{:.1f}')} | "
+            f"{fmt(fr, '{:.1f}')} | {fmt(None if bal is None else 100 * bal, '{:+.3f}')} % | "
+            f"{r['wall_time_s']:.0f} |")
 bad = sorted(src.glob("bad_input.*.json"))
 for b in bad:
     r = json.loads(b.read_text())

@@ -228,6 +228,12 @@ def widths(fin, l0):
     return mid, top, bot
 
 
+UPSET_RUNS = [("tlsph", "dies"), ("machdyn", "dies"), ("tlsph", "layers"), ("machdyn", "layers")]
+LABEL = {("tlsph", "dies"): "plugin, STL dies", ("machdyn", "dies"): "MACHDYN, STL dies",
+         ("tlsph", "layers"): "plugin, driven end layers",
+         ("machdyn", "layers"): "MACHDYN, driven end layers"}
+
+
 def upset(a):
     out = OUT / "upset"
     out.mkdir(parents=True, exist_ok=True)
@@ -238,56 +244,59 @@ def upset(a):
            "dies": upset_dies(out / "dies", H)}
     runs = {}
     if not a.analyse_only:
-        for code in ("tlsph", "machdyn"):
-            print(f"upset: running {code} ...", flush=True)
-            runs[code] = lmp_run(HERE / "upset" / f"in.upset.{code}", out, variables,
-                                 f"log.{code}.lammps", a.timeout)
-            print(f"  rc {runs[code]['rc']} wall {runs[code]['wall_s']:.1f} s", flush=True)
+        for code, drive in UPSET_RUNS:
+            tag = f"{code}-{drive}"
+            print(f"upset: running {tag} ...", flush=True)
+            runs[tag] = lmp_run(HERE / "upset" / f"in.upset.{code}", out,
+                                dict(variables, drive=drive, tag=tag), f"log.{tag}.lammps",
+                                a.timeout)
+            print(f"  rc {runs[tag]['rc']} wall {runs[tag]['wall_s']:.1f} s", flush=True)
         (out / "runs.json").write_text(json.dumps(runs, indent=2) + "\n")
     else:
         runs = json.loads((out / "runs.json").read_text())
     res["runs"] = runs
     A0, h0 = LX * LX, H
-    hist, fin = {}, {}
-    for code in ("tlsph", "machdyn"):
-        hist[code] = h = read_hist(out / f"force.{code}.dat")
-        fin[code] = read_final(out / f"final.{code}.dump")
-        st = log_stats(out / f"log.{code}.lammps")
+    hist = {}
+    for code, drive in UPSET_RUNS:
+        tag = f"{code}-{drive}"
+        hist[tag] = h = read_hist(out / f"force.{tag}.dat")
+        fin = read_final(out / f"final.{tag}.dump")
+        st = log_stats(out / f"log.{tag}.lammps")
         s, Fd, Fs = h["stroke"], h["F_die"], h["F_stress"]
         Fa = analytic_force(h0 - s, h0, A0)
-        # compare over the flow regime: after 0.5 mm (the ramp; elastic rise and ringing)
-        sel = s >= 0.5
-        mid, top, bot = widths(fin[code], l0)
-        n = len(fin[code]["id"])
-        r = {"particles": n, "steps": st["steps"], "loop_s": st["loop_s"],
-             "wall_s": runs[code]["wall_s"], "runs": st["runs"], "messages": st["messages"],
-             "particle_steps_per_s": n * st["steps"] / st["loop_s"] if st["loop_s"] else None,
-             "final_stroke_mm": float(s[-1]),
-             "final_F_die_kN": float(Fd[-1]), "final_F_stress_kN": float(Fs[-1]),
-             "final_F_die_lower_kN": float(h["F_die_lower"][-1]),
-             "final_F_analytic_kN": float(Fa[-1]),
-             "peak_F_die_kN": float(Fd.max()),
-             "F_die_err_final": float(Fd[-1] / Fa[-1] - 1),
-             "F_stress_err_final": float(Fs[-1] / Fa[-1] - 1),
-             "F_die_err_mean_abs": float(np.mean(np.abs(Fd[sel] / Fa[sel] - 1))),
-             "F_stress_err_mean_abs": float(np.mean(np.abs(Fs[sel] / Fa[sel] - 1))),
-             "F_die_err_mean": float(np.mean(Fd[sel] / Fa[sel] - 1)),
-             "F_stress_err_mean": float(np.mean(Fs[sel] / Fa[sel] - 1)),
-             "max_plastic_strain": float(fin[code]["epsp"].max()),
-             "mean_plastic_strain": float(fin[code]["epsp"].mean()),
-             "min_detF": float(h["Jmin"].min()), "max_detF": float(h["Jmax"].max()),
-             "width_mid_mm": mid, "width_top_mm": top, "width_bottom_mm": bot,
-             "barrel_mm": mid - 0.5 * (top + bot),
-             "height_mm": float(np.ptp(fin[code]["z"]) + l0)}
-        res[code] = r
-    hf = h0 - res["tlsph"]["final_stroke_mm"]
+        sel = s >= 0.5          # flow regime: after the ramp (elastic rise, ringing)
+        mid, top, bot = widths(fin, l0)
+        n = len(fin["id"])
+        res[tag] = {
+            "code": code, "drive": drive, "particles": n, "steps": st["steps"],
+            "loop_s": st["loop_s"], "wall_s": runs[tag]["wall_s"], "runs": st["runs"],
+            "messages": st["messages"],
+            "particle_steps_per_s": n * st["steps"] / st["loop_s"] if st["loop_s"] else None,
+            "final_stroke_mm": float(s[-1]),
+            "final_F_die_kN": float(Fd[-1]), "final_F_stress_kN": float(Fs[-1]),
+            "final_F_die_lower_kN": float(h["F_die_lower"][-1]),
+            "final_F_analytic_kN": float(Fa[-1]), "peak_F_die_kN": float(Fd.max()),
+            "F_die_err_final": float(Fd[-1] / Fa[-1] - 1),
+            "F_stress_err_final": float(Fs[-1] / Fa[-1] - 1),
+            "F_die_err_mean": float(np.mean(Fd[sel] / Fa[sel] - 1)),
+            "F_stress_err_mean": float(np.mean(Fs[sel] / Fa[sel] - 1)),
+            "max_plastic_strain": float(fin["epsp"].max()),
+            "mean_plastic_strain": float(fin["epsp"].mean()),
+            "min_detF": float(h["Jmin"].min()) if code == "tlsph" else None,
+            "max_detF": float(h["Jmax"].max()) if code == "tlsph" else None,
+            "width_mid_mm": mid, "width_top_mm": top, "width_bottom_mm": bot,
+            "barrel_mm": mid - 0.5 * (top + bot),
+            "billet_height_mm": float(np.ptp(fin["z"]) + l0)}
+    hf = h0 - res["tlsph-dies"]["final_stroke_mm"]
     res["ideal"] = {"final_height_mm": hf, "plastic_strain": float(np.log(h0 / hf)),
-                    "width_mm": (LX - l0) * np.sqrt(h0 / hf),
+                    "width_mm": float((LX - l0) * np.sqrt(h0 / hf)),
                     "final_F_kN": float(analytic_force(hf, h0, A0))}
-    res["rel_diff_tlsph_vs_machdyn"] = {
-        "final_F_stress": res["tlsph"]["final_F_stress_kN"] / res["machdyn"]["final_F_stress_kN"] - 1,
-        "max_plastic_strain": res["tlsph"]["max_plastic_strain"] / res["machdyn"]["max_plastic_strain"] - 1,
-        "width_mid": res["tlsph"]["width_mid_mm"] / res["machdyn"]["width_mid_mm"] - 1}
+    t, m = res["tlsph-layers"], res["machdyn-layers"]
+    res["layers_plugin_vs_machdyn"] = {
+        "final_F_die": t["final_F_die_kN"] / m["final_F_die_kN"] - 1,
+        "max_plastic_strain": t["max_plastic_strain"] / m["max_plastic_strain"] - 1,
+        "width_mid": t["width_mid_mm"] / m["width_mid_mm"] - 1,
+        "barrel": t["barrel_mm"] / m["barrel_mm"] - 1}
     res["plot"] = os.path.relpath(IMG / "machdyn-upset-force.png", ROOT)
     plot_upset(hist, h0, A0, IMG / "machdyn-upset-force.png")
     (out / "compare.json").write_text(json.dumps(res, indent=2) + "\n")
@@ -303,24 +312,27 @@ def plot_upset(hist, h0, A0, png):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7.0, 4.6))
-    s = np.linspace(0.0, max(hist["tlsph"]["stroke"].max(), hist["machdyn"]["stroke"].max()), 200)
-    ax.plot(s[1:], analytic_force(h0 - s[1:], h0, A0), "k-", lw=1.2,
-            label=r"analytic $\sigma_y A_0 h_0/h$")
-    ax.plot(hist["tlsph"]["stroke"], hist["tlsph"]["F_die"], color="C0", lw=2.0,
-            label="plugin: upper-die reaction (fix tlsph/die)")
-    ax.plot(hist["tlsph"]["stroke"], hist["tlsph"]["F_stress"], color="C0", lw=1.0, ls=":",
-            label=r"plugin: $-\sum \sigma_{zz} V / h$")
-    ax.plot(hist["machdyn"]["stroke"], hist["machdyn"]["F_stress"], color="C3", lw=1.5, ls="--",
-            label=r"MACHDYN: $-\sum \sigma_{zz} V / h$")
-    ax.plot(hist["machdyn"]["stroke"], hist["machdyn"]["F_die"], color="C3", lw=0.8, alpha=0.6,
-            label="MACHDYN: force on upper-die triangles")
-    ax.set_xlabel("upper die travel [mm]")
+    fig, ax = plt.subplots(figsize=(7.2, 4.8))
+    smax = max(h["stroke"].max() for h in hist.values())
+    s = np.linspace(0.0, smax, 200)[1:]
+    ax.plot(s, analytic_force(h0 - s, h0, A0), "k-", lw=1.2,
+            label=r"analytic, frictionless: $\sigma_y(\varepsilon) A_0 h_0/h$")
+    sty = {"tlsph-dies": dict(color="C0", lw=2.0), "machdyn-dies": dict(color="C3", lw=2.0),
+           "tlsph-layers": dict(color="C0", lw=1.2, ls="--"),
+           "machdyn-layers": dict(color="C3", lw=1.2, ls="--")}
+    for (code, drive) in UPSET_RUNS:
+        tag = f"{code}-{drive}"
+        what = "upper-die reaction" if drive == "dies" else "top-layer reaction"
+        if code == "machdyn" and drive == "dies":
+            what = "force on upper-die triangles"
+        ax.plot(hist[tag]["stroke"], hist[tag]["F_die"], **sty[tag],
+                label=f"{LABEL[(code, drive)]}: {what}")
+    ax.set_xlabel("upper die travel [mm]  (h0 = 12 mm)")
     ax.set_ylabel("press force [kN]")
-    ax.set_title("frictionless upsetting, steel block 10 x 10 x 12 mm, 20 m/s")
+    ax.set_title("frictionless upsetting, steel block 10 x 10 x 12 mm, l0 1 mm, 20 m/s")
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="center right", fontsize=8)
     fig.tight_layout()
     png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(png, dpi=110)
@@ -328,48 +340,53 @@ def plot_upset(hist, h0, A0, png):
 
 
 def upset_md(res):
-    t, m, ideal = res["tlsph"], res["machdyn"], res["ideal"]
+    tags = [f"{c}-{d}" for c, d in UPSET_RUNS]
+    R = [res[t] for t in tags]
+    ideal = res["ideal"]
     pct = lambda x: f"{100 * x:+.1f} %"
-    rows = [
-        ("particles", f"{t['particles']}", f"{m['particles']}", ""),
-        ("final die travel [mm] (height reduction)",
-         f"{t['final_stroke_mm']:.3f} ({100 * t['final_stroke_mm'] / 12:.1f} %)",
-         f"{m['final_stroke_mm']:.3f} ({100 * m['final_stroke_mm'] / 12:.1f} %)", ""),
-        ("final force, upper-die reaction [kN]", f"{t['final_F_die_kN']:.1f}",
-         f"{m['final_F_die_kN']:.1f}", f"{ideal['final_F_kN']:.1f}"),
-        ("final force, lower-die reaction [kN]", f"{t['final_F_die_lower_kN']:.1f}",
-         f"{m['final_F_die_lower_kN']:.1f}", f"{ideal['final_F_kN']:.1f}"),
-        ("final force, -sum sigma_zz V / h [kN]", f"{t['final_F_stress_kN']:.1f}",
-         f"{m['final_F_stress_kN']:.1f}", f"{ideal['final_F_kN']:.1f}"),
-        ("final force error vs analytic (die reaction)", pct(t["F_die_err_final"]),
-         pct(m["F_die_err_final"]), ""),
-        ("final force error vs analytic (stress sum)", pct(t["F_stress_err_final"]),
-         pct(m["F_stress_err_final"]), ""),
-        ("mean force error, travel >= 0.5 mm (die reaction)", pct(t["F_die_err_mean"]),
-         pct(m["F_die_err_mean"]), ""),
-        ("mean force error, travel >= 0.5 mm (stress sum)", pct(t["F_stress_err_mean"]),
-         pct(m["F_stress_err_mean"]), ""),
-        ("max plastic strain", f"{t['max_plastic_strain']:.4f}", f"{m['max_plastic_strain']:.4f}",
-         f"{ideal['plastic_strain']:.4f} (uniform)"),
-        ("mean plastic strain", f"{t['mean_plastic_strain']:.4f}",
-         f"{m['mean_plastic_strain']:.4f}", f"{ideal['plastic_strain']:.4f}"),
-        ("width at mid-height [mm] (centre to centre)", f"{t['width_mid_mm']:.3f}",
-         f"{m['width_mid_mm']:.3f}", f"{ideal['width_mm']:.3f}"),
-        ("width of top / bottom layer [mm]", f"{t['width_top_mm']:.3f} / {t['width_bottom_mm']:.3f}",
-         f"{m['width_top_mm']:.3f} / {m['width_bottom_mm']:.3f}", f"{ideal['width_mm']:.3f}"),
-        ("barrelling: mid minus mean end width [mm]", f"{t['barrel_mm']:+.3f}",
-         f"{m['barrel_mm']:+.3f}", "0"),
-        ("min / max det F over the run", f"{t['min_detF']:.4f} / {t['max_detF']:.4f}",
-         f"{m['min_detF']:.4f} / {m['max_detF']:.4f}", ""),
-        ("time steps", f"{t['steps']}", f"{m['steps']}", ""),
-        ("loop time [s] (1 rank)", f"{t['loop_s']:.2f}", f"{m['loop_s']:.2f}", ""),
-        ("wall time of the run [s]", f"{t['wall_s']:.2f}", f"{m['wall_s']:.2f}", ""),
-        ("particle-steps per second (loop time)", f"{t['particle_steps_per_s'] / 1e6:.3f} M",
-         f"{m['particle_steps_per_s'] / 1e6:.3f} M", ""),
+    na = lambda x, f: "n/a" if x is None else f.format(x)
+
+    def row(label, fn, ideal_val=""):
+        return f"| {label} | " + " | ".join(fn(r) for r in R) + f" | {ideal_val} |"
+    out = ["| quantity | " + " | ".join(LABEL[(r['code'], r['drive'])] for r in R)
+           + " | analytic / ideal |", "|---|" + "---:|" * (len(R) + 1)]
+    out += [
+        row("particles", lambda r: f"{r['particles']}"),
+        row("final die travel [mm]", lambda r: f"{r['final_stroke_mm']:.3f}",
+            f"{12 - ideal['final_height_mm']:.3f} ({100 * (12 - ideal['final_height_mm']) / 12:.1f} %)"),
+        row("final press force [kN] (die / top-layer reaction)", lambda r: f"{r['final_F_die_kN']:.1f}",
+            f"{ideal['final_F_kN']:.1f}"),
+        row("final lower-die / bottom-layer reaction [kN]", lambda r: f"{r['final_F_die_lower_kN']:.1f}",
+            f"{ideal['final_F_kN']:.1f}"),
+        row("error of the final press force vs analytic", lambda r: pct(r["F_die_err_final"])),
+        row("mean error of the press force, travel >= 0.5 mm", lambda r: pct(r["F_die_err_mean"])),
+        row("final -sum sigma_zz V0 / h [kN]", lambda r: f"{r['final_F_stress_kN']:.1f}",
+            f"{ideal['final_F_kN']:.1f}"),
+        row("max plastic strain", lambda r: f"{r['max_plastic_strain']:.4f}",
+            f"{ideal['plastic_strain']:.4f} (uniform)"),
+        row("mean plastic strain", lambda r: f"{r['mean_plastic_strain']:.4f}",
+            f"{ideal['plastic_strain']:.4f}"),
+        row("billet height at the end [mm]", lambda r: f"{r['billet_height_mm']:.3f}",
+            f"{ideal['final_height_mm']:.3f}"),
+        row("width at mid-height [mm] (centre to centre)", lambda r: f"{r['width_mid_mm']:.3f}",
+            f"{ideal['width_mm']:.3f}"),
+        row("width of top / bottom layer [mm]",
+            lambda r: f"{r['width_top_mm']:.3f} / {r['width_bottom_mm']:.3f}", f"{ideal['width_mm']:.3f}"),
+        row("barrelling: mid minus mean end width [mm]", lambda r: f"{r['barrel_mm']:+.3f}", "0"),
+        row("min / max det F over the run",
+            lambda r: "n/a" if r["min_detF"] is None else f"{r['min_detF']:.4f} / {r['max_detF']:.4f}"),
+        row("time steps", lambda r: f"{r['steps']}"),
+        row("loop time [s] (1 rank)", lambda r: f"{r['loop_s']:.2f}"),
+        row("wall time of the run [s]", lambda r: f"{r['wall_s']:.2f}"),
+        row("particle-steps per second (loop time)",
+            lambda r: f"{r['particle_steps_per_s'] / 1e6:.3f} M"),
     ]
-    out = ["| quantity | plugin | MACHDYN | analytic / ideal |", "|---|---:|---:|---:|"]
-    out += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
-    return "\n".join(out) + "\n"
+    lv = res["layers_plugin_vs_machdyn"]
+    md = "\n".join(out) + "\n"
+    md += (f"\nDriven end layers, plugin relative to MACHDYN: final force {pct(lv['final_F_die'])}, "
+           f"max plastic strain {pct(lv['max_plastic_strain'])}, mid-height width "
+           f"{pct(lv['width_mid'])}, barrelling {pct(lv['barrel'])}.\n")
+    return md
 
 
 # ---------------------------------------------------------------- pipe
@@ -474,8 +491,8 @@ def pipe(a):
     return res
 
 
-PIPE_COLS = ["step", "time", "stroke", "F_die", "F_die_lower", "F_stress", "epsmax", "Jmin",
-             "Jmax", "inpunch", "outcont", "ke"]
+PIPE_COLS = ["step", "time", "stroke", "F_die", "F_die_lower", "F_stress", "epsmax", "spdmax",
+             "vmmax", "inpunch", "outcont", "deleted", "ke"]
 
 
 def read_pipe_hist(path):

@@ -32,6 +32,7 @@ import numpy as np
 import pytest
 
 from conftest import lmp, read_print
+from plate_mode import velocity_variables
 
 L, H, E, RHO0, NU = 0.2, 0.02, 2.0e6, 1000.0, 0.3975
 VF, KL = 0.05, 1.875
@@ -46,12 +47,6 @@ NY, NCLAMP, CFL, PERIODS, EVERY = 12, 4, 0.5, 3, 10
 def plate_script(t_end):
     dx = H / NY
     nx = int(round(L / dx))
-    M = np.sin(KL) + np.sinh(KL)
-    N = np.cos(KL) + np.cosh(KL)
-    Q = 2.0 * (np.cos(KL) * np.sinh(KL) - np.sin(KL) * np.cosh(KL))
-    amp = VF * C_S / Q
-    ch = "0.5*(exp(v_k*x)+exp(-v_k*x))"     # cosh, sinh: not LAMMPS variable functions
-    sh = "0.5*(exp(v_k*x)-exp(-v_k*x))"
     return f"""
 units si
 dimension 2
@@ -73,8 +68,7 @@ group clamp region clamp
 group plate subtract all clamp
 region tip block {(nx - 1) * dx} INF INF INF INF INF units box
 group tip region tip
-variable k equal {K_WAVE:.17g}
-variable vy atom "{amp:.17g}*({M:.17g}*(cos(v_k*x)-{ch})-{N:.17g}*(sin(v_k*x)-{sh}))"
+{velocity_variables(KL, L, VF * C_S)}
 velocity plate set 0 v_vy 0
 fix integ plate tlsph/integrate cfl {CFL}
 compute en all tlsph/energy

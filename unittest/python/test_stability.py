@@ -21,20 +21,28 @@ per-particle reset count of fix tlsph/state at the end: min, max, mean, and the 
 particles with the most).
 
 CI runs short versions on 1 rank. TLSPH_STABILITY_FULL=1 (make stability) runs the long
-versions (the vibration for 100k steps) on 1 and 2 ranks. Every run writes its numbers to
-build/stability/summary.json (one entry per case and rank count; the file is merged).
+versions (the vibration for 100k steps) on 1 and 2 ranks, and the four forging cases of
+examples/forging over their whole stroke at the quick resolution on 2 ranks (the pipe with
+its 21 resets, the four-arm and the yoke with flash to full closure, the crank); their
+numbers are the `stability` part of build/forging/CASE-quick/summary.json (doc/forging.md),
+held to the same bounds: no NaN, no lost particle, det F > 0, die overlap below 0.2 l0,
+particle speed below 5 x the press speed, and the energy balance (dies' work = billet
+energy + contact energy) within 2 %. CI runs their first 4 % (test_forging.py). Every
+non-forging run writes its numbers to build/stability/summary.json (one entry per case
+and rank count; the file is merged).
 """
 import json
 import math
 import os
 import re
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import stlgen
-from conftest import BUILD, HOST, STEEL, header, lmp, read_dump
+from conftest import BUILD, HOST, ROOT, STEEL, header, lmp, read_dump
 
 FULL = os.environ.get("TLSPH_STABILITY_FULL", "") not in ("", "0")
 RANKS = [1, 2] if FULL else [1]
@@ -247,6 +255,28 @@ def test_hard_case(tmp_path, name, np_ranks):
     if opts["closed"]:
         assert abs(res["energy"]["mismatch"]) < 0.02, res["energy"]
 
+
+
+FORGING = ["pipe", "yoke", "fourarm", "crank"]
+MIN_STROKE_PCT = {"pipe": 60.0, "yoke": 99.0, "fourarm": 99.0, "crank": 99.0}
+
+
+@pytest.mark.skipif(not FULL, reason="whole forging strokes run only in make stability")
+@pytest.mark.parametrize("name", FORGING)
+def test_forging_full_stroke(name):
+    sys.path.insert(0, str(ROOT / "examples" / "forging"))
+    import run_case
+    case = run_case.load_case(name)
+    out = BUILD.parent / "forging" / f"{name}-quick"
+    run_case.run(case, "quick", HOST, 2, out, quiet=True)
+    s = run_case.postprocess(case, out, "quick")
+    st = s["stability"]
+    assert s["stroke_pct"] >= MIN_STROKE_PCT[name], s["stroke_pct"]
+    assert not st["nan_or_inf"] and st["particles_lost"] == 0, st
+    assert st["detF_nonpositive_end"] == 0 and st["min_detF_over_rows"] > 0, st
+    assert st["max_overlap_over_l0"] < 0.2, st
+    assert st["speed_ok"], st
+    assert abs(st["energy_balance_rel_error"]) < 0.02, st
 
 
 def test_fracture_work_continues_across_restart(tmp_path):
