@@ -235,16 +235,18 @@ LABEL = {("tlsph", "dies"): "plugin, STL dies", ("machdyn", "dies"): "MACHDYN, S
 
 
 def upset(a):
-    out = OUT / "upset"
-    out.mkdir(parents=True, exist_ok=True)
     l0, LX, H = a.l0, 10.0, 12.0
+    case = "upset" if l0 == 1.0 else f"upset-l0-{l0:g}"
+    out = OUT / case
+    out.mkdir(parents=True, exist_ok=True)
+    todo = [r for r in UPSET_RUNS if not a.only or f"{r[0]}-{r[1]}" in a.only.split(",")]
     variables = dict(l0=l0, LX=LX, H=H, stroke=a.stroke, vmax=20.0, ramp=0.5, nseg=10,
                      q1=0.6, q2=0.0, hg=10.0, Ec=80.0, hp=1.0, dies=str(out / "dies"))
-    res = {"case": "upset", "variables": variables,
+    res = {"case": case, "variables": variables,
            "dies": upset_dies(out / "dies", H)}
     runs = {}
     if not a.analyse_only:
-        for code, drive in UPSET_RUNS:
+        for code, drive in todo:
             tag = f"{code}-{drive}"
             print(f"upset: running {tag} ...", flush=True)
             runs[tag] = lmp_run(HERE / "upset" / f"in.upset.{code}", out,
@@ -257,7 +259,8 @@ def upset(a):
     res["runs"] = runs
     A0, h0 = LX * LX, H
     hist = {}
-    for code, drive in UPSET_RUNS:
+    res["runs_done"] = [f"{c}-{d}" for c, d in todo]
+    for code, drive in todo:
         tag = f"{code}-{drive}"
         hist[tag] = h = read_hist(out / f"force.{tag}.dat")
         fin = read_final(out / f"final.{tag}.dump")
@@ -287,28 +290,30 @@ def upset(a):
             "width_mid_mm": mid, "width_top_mm": top, "width_bottom_mm": bot,
             "barrel_mm": mid - 0.5 * (top + bot),
             "billet_height_mm": float(np.ptp(fin["z"]) + l0)}
-    hf = h0 - res["tlsph-dies"]["final_stroke_mm"]
+    hf = h0 - res[res["runs_done"][0]]["final_stroke_mm"]
     res["ideal"] = {"final_height_mm": hf, "plastic_strain": float(np.log(h0 / hf)),
                     "width_mm": float((LX - l0) * np.sqrt(h0 / hf)),
                     "final_F_kN": float(analytic_force(hf, h0, A0))}
-    t, m = res["tlsph-layers"], res["machdyn-layers"]
-    res["layers_plugin_vs_machdyn"] = {
+    if "tlsph-layers" in res and "machdyn-layers" in res:
+      t, m = res["tlsph-layers"], res["machdyn-layers"]
+      res["layers_plugin_vs_machdyn"] = {
         "final_F_die": t["final_F_die_kN"] / m["final_F_die_kN"] - 1,
         "max_plastic_strain": t["max_plastic_strain"] / m["max_plastic_strain"] - 1,
         "width_mid": t["width_mid_mm"] / m["width_mid_mm"] - 1,
         "barrel": t["barrel_mm"] / m["barrel_mm"] - 1}
-    res["plot"] = os.path.relpath(IMG / "machdyn-upset-force.png", ROOT)
-    plot_upset(hist, h0, A0, IMG / "machdyn-upset-force.png")
+    png = IMG / "machdyn-upset-force.png" if case == "upset" else out / "force.png"
+    res["plot"] = os.path.relpath(png, ROOT)
+    plot_upset(hist, h0, A0, png, l0)
     (out / "compare.json").write_text(json.dumps(res, indent=2) + "\n")
     md = upset_md(res)
     (out / "compare.md").write_text(md)
     print(md)
     if not a.no_doc:
-        put_doc("UPSET", md)
+        put_doc("UPSET" if case == "upset" else "UPSET-L0-" + f"{l0:g}", md)
     return res
 
 
-def plot_upset(hist, h0, A0, png):
+def plot_upset(hist, h0, A0, png, l0=1.0):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -320,8 +325,8 @@ def plot_upset(hist, h0, A0, png):
     sty = {"tlsph-dies": dict(color="C0", lw=2.0), "machdyn-dies": dict(color="C3", lw=2.0),
            "tlsph-layers": dict(color="C0", lw=1.2, ls="--"),
            "machdyn-layers": dict(color="C3", lw=1.2, ls="--")}
-    for (code, drive) in UPSET_RUNS:
-        tag = f"{code}-{drive}"
+    for tag in hist:
+        code, drive = tag.split("-")
         what = "upper-die reaction" if drive == "dies" else "top-layer reaction"
         if code == "machdyn" and drive == "dies":
             what = "force on upper-die triangles"
@@ -329,7 +334,7 @@ def plot_upset(hist, h0, A0, png):
                 label=f"{LABEL[(code, drive)]}: {what}")
     ax.set_xlabel("upper die travel [mm]  (h0 = 12 mm)")
     ax.set_ylabel("press force [kN]")
-    ax.set_title("frictionless upsetting, steel block 10 x 10 x 12 mm, l0 1 mm, 20 m/s")
+    ax.set_title(f"frictionless upsetting, steel block 10 x 10 x 12 mm, l0 {l0:g} mm, 20 m/s")
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend(loc="center right", fontsize=8)
@@ -340,8 +345,7 @@ def plot_upset(hist, h0, A0, png):
 
 
 def upset_md(res):
-    tags = [f"{c}-{d}" for c, d in UPSET_RUNS]
-    R = [res[t] for t in tags]
+    R = [res[t] for t in res["runs_done"]]
     ideal = res["ideal"]
     pct = lambda x: f"{100 * x:+.1f} %"
     na = lambda x, f: "n/a" if x is None else f.format(x)
@@ -381,9 +385,10 @@ def upset_md(res):
         row("particle-steps per second (loop time)",
             lambda r: f"{r['particle_steps_per_s'] / 1e6:.3f} M"),
     ]
-    lv = res["layers_plugin_vs_machdyn"]
     md = "\n".join(out) + "\n"
-    md += (f"\nDriven end layers, plugin relative to MACHDYN: final force {pct(lv['final_F_die'])}, "
+    lv = res.get("layers_plugin_vs_machdyn")
+    if lv:
+      md += (f"\nDriven end layers, plugin relative to MACHDYN: final force {pct(lv['final_F_die'])}, "
            f"max plastic strain {pct(lv['max_plastic_strain'])}, mid-height width "
            f"{pct(lv['width_mid'])}, barrelling {pct(lv['barrel'])}.\n")
     return md
@@ -394,14 +399,18 @@ def upset_md(res):
 def read_plugin_pipe():
     d = ROOT / "build" / "forging" / "pipe-quick"
     res = {"dir": os.path.relpath(d, ROOT)}
+    rows = []
     if (d / "force_stroke.csv").exists() and (d / "summary.json").exists():
         import csv
         rows = list(csv.DictReader((d / "force_stroke.csv").open()))
+    complete = bool(rows) and float(rows[-1]["stroke_mm"]) >= 11.0 - 1e-3
+    if complete:
         res["stroke"] = np.array([float(r["stroke_mm"]) for r in rows])
         res["force"] = np.array([float(r["force_kN"]) for r in rows])
         s = json.loads((d / "summary.json").read_text())
         res["summary"] = {k: s.get(k) for k in ("particles", "steps", "stroke_mm", "peak_force_kN",
-                                                "final_force_kN", "resets", "max_plastic_strain")}
+                                                "final_force_kN", "resets", "max_plastic_strain",
+                                                "lost_particles")}
         text = (d / "log.lammps").read_text(errors="replace") if (d / "log.lammps").exists() else ""
         loops = re.findall(r"Loop time of (\S+) on (\d+) procs for (\d+) steps", text)
         res["summary"]["loop_s"] = sum(float(l[0]) for l in loops)
@@ -446,11 +455,12 @@ def pipe(a):
          "peak_F_punch_kN": float(np.nanmax(h["F_die"])),
          "peak_F_container_z_kN": float(np.nanmax(h["F_die_lower"])),
          "max_plastic_strain": float(np.nanmax(h["epsmax"])),
-         "min_detF": float(np.nanmin(h["Jmin"])), "max_detF": float(np.nanmax(h["Jmax"])),
+         "max_speed": float(np.nanmax(h["spdmax"])),
+         "deleted_final": int(h["deleted"][-1]),
          "max_inside_punch": int(np.nanmax(h["inpunch"])),
          "max_outside_container": int(np.nanmax(h["outcont"])),
-         "stopped_by": ("stroke" if re.search(r"MACHDYN PIPE DONE", text) else
-                        "cpu limit" if re.search(r"MACHDYN PIPE CPU LIMIT", text) else
+         "stopped_by": ("stroke" if re.search(r"^MACHDYN PIPE DONE", text, re.M) else
+                        "CPU-time limit" if re.search(r"^MACHDYN PIPE CPU LIMIT", text, re.M) else
                         "error: " + "; ".join(l for l in st["messages"] if l.startswith("ERROR"))
                         or f"rc {run['rc']}")}
     # first stroke at which something degrades
@@ -458,8 +468,8 @@ def pipe(a):
         i = np.flatnonzero(mask)
         return float(h["stroke"][i[0]]) if len(i) else None
     m["first_stroke_particle_inside_punch"] = first(h["inpunch"] > 0)
-    m["first_stroke_detF_below_0.5"] = first(h["Jmin"] < 0.5)
-    m["first_stroke_detF_above_2"] = first(h["Jmax"] > 2.0)
+    m["first_stroke_particle_deleted"] = first(h["deleted"] > 0)
+    m["stroke_10pct_deleted"] = first(h["deleted"] > 0.1 * billet)
     m["first_stroke_nonfinite"] = first(~np.isfinite(h["F_stress"]))
     res["machdyn"] = m
     p = read_plugin_pipe()
@@ -475,7 +485,7 @@ def pipe(a):
             tab.append({"stroke_mm": x, "machdyn_F_stress_kN": float(h["F_stress"][i]),
                         "machdyn_F_punch_kN": float(h["F_die"][i]),
                         "plugin_F_kN": float(p["force"][j]), "machdyn_epsmax": float(h["epsmax"][i]),
-                        "machdyn_min_detF": float(h["Jmin"][i]),
+                        "machdyn_deleted": int(h["deleted"][i]),
                         "machdyn_inside_punch": int(h["inpunch"][i])})
         res["table"] = tab
         res["plugin"]["peak_force_within_machdyn_stroke_kN"] = float(
@@ -553,7 +563,9 @@ def pipe_md(res):
         out.append(f"| peak punch force up to MACHDYN's last stroke [kN] | "
                    f"{p['peak_force_within_machdyn_stroke_kN']:.1f} | {m['peak_F_stress_kN']:.1f} |")
     out += [f"| max plastic strain | {fmt(p.get('max_plastic_strain'), '{:.3f}')} (full stroke) | {m['max_plastic_strain']:.3f} |",
-            f"| min / max det F over the run | | {m['min_detF']:.4f} / {m['max_detF']:.4f} |",
+            f"| first stroke with a particle deleted (det F outside 0.2-2) [mm] | | {fmt(m['first_stroke_particle_deleted'], '{:.2f}')} |",
+            f"| particles deleted by the last stroke | 0 (lost: {p.get('lost_particles', 'n/a')}) | {m['deleted_final']} ({100 * m['deleted_final'] / m['particles']:.1f} %) |",
+            f"| max particle speed [m/s] | | {m['max_speed']:.1f} |",
             f"| first stroke with a particle inside the punch [mm] | | {fmt(m['first_stroke_particle_inside_punch'], '{:.2f}')} (max {m['max_inside_punch']} at once) |",
             f"| particles outside the container wall (max at once) | | {m['max_outside_container']} |",
             f"| reference resets | {p.get('resets', 'n/a')} | none (not available) |",
@@ -565,12 +577,12 @@ def pipe_md(res):
     md = "\n".join(out) + "\n"
     if res.get("table"):
         md += ("\n| stroke [mm] | plugin force [kN] | MACHDYN stress-sum force [kN] | MACHDYN "
-               "punch-triangle force [kN] | MACHDYN max eps_p | MACHDYN min det F | MACHDYN "
+               "punch-triangle force [kN] | MACHDYN max eps_p | MACHDYN particles deleted | MACHDYN "
                "particles inside punch |\n|---:|---:|---:|---:|---:|---:|---:|\n")
         for r in res["table"]:
             md += (f"| {r['stroke_mm']:.1f} | {r['plugin_F_kN']:.1f} | {r['machdyn_F_stress_kN']:.1f} | "
                    f"{r['machdyn_F_punch_kN']:.1f} | {r['machdyn_epsmax']:.3f} | "
-                   f"{r['machdyn_min_detF']:.4f} | {r['machdyn_inside_punch']} |\n")
+                   f"{r['machdyn_deleted']} | {r['machdyn_inside_punch']} |\n")
     return md
 
 
@@ -603,6 +615,7 @@ def main(argv=None):
                     help="pipe: stop MACHDYN after this CPU time [s]")
     ap.add_argument("--max-edge", type=float, default=1.0,
                     help="pipe: longest triangle edge of MACHDYN's die meshes [mm]")
+    ap.add_argument("--only", default="", help="upset: comma list of runs, e.g. tlsph-dies,machdyn-layers")
     ap.add_argument("--timeout", type=float, default=1500.0, help="per LAMMPS run [s]")
     ap.add_argument("--analyse-only", action="store_true", help="reuse the runs in build/")
     ap.add_argument("--no-doc", action="store_true", help="do not touch doc/machdyn-forging.md")

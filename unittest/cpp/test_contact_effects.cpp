@@ -1,0 +1,77 @@
+// Unit tests for tlsph_contact.h and tlsph_effects.h: the contact law's stored energy is the
+// integral of its force (through the stiffening at delta_s = R/5), its stiffness is the
+// force's slope, and the artificial viscosity's damping rate is the slope of its force
+// with respect to the approach speed along the bond.
+#include "tlsph_contact.h"
+#include "tlsph_effects.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using TLSPH::Vec3;
+
+namespace {
+
+constexpr double EC = 80.0, R = 0.5;
+
+// Simpson's rule of f over [0, d]
+template <class F> double simpson(F f, double d, int n = 4000)
+{
+  const double h = d / n;
+  double s = f(0.0) + f(d);
+  for (int k = 1; k < n; k++) s += (k % 2 ? 4.0 : 2.0) * f(k * h);
+  return s * h / 3.0;
+}
+
+}    // namespace
+
+TEST(Contact, StoredEnergyIsTheIntegralOfTheForce)
+{
+  auto f = [](double d) { return TLSPH::hertz_elastic(EC, R, d); };
+  for (double d : {0.01, 0.05, 0.1, 0.1 + 1e-9, 0.15, 0.2, 0.3}) {
+    // split at delta_s so that each piece is smooth
+    const double ds = TLSPH::CONTACT_STIFFEN * R;
+    const double integral = d <= ds ? simpson(f, d)
+        : simpson(f, ds) + simpson([&](double u) { return f(ds + u); }, d - ds);
+    EXPECT_NEAR(TLSPH::hertz_energy(EC, R, d), integral, 1e-9 * integral) << d;
+  }
+  EXPECT_EQ(TLSPH::hertz_energy(EC, R, 0.0), 0.0);
+}
+
+TEST(Contact, StiffnessIsTheSlopeOfTheForce)
+{
+  for (double d : {0.02, 0.08, 0.12, 0.2, 0.3}) {
+    const double e = 1e-7;
+    const double slope =
+        (TLSPH::hertz_elastic(EC, R, d + e) - TLSPH::hertz_elastic(EC, R, d - e)) / (2 * e);
+    EXPECT_NEAR(TLSPH::hertz_stiffness(EC, R, d), slope, 1e-6 * slope) << d;
+  }
+}
+
+TEST(Viscosity, DampingRateIsTheSlopeOfTheForceAlongTheBond)
+{
+  const Vec3 dx(0.9, 0.2, -0.1);
+  const double r2 = dx.squaredNorm(), dw = -0.7, h = 2.01, vol = 1.1, mj = 7.7e-6, c = 5994.0;
+  for (double q2 : {0.0, 0.5}) {
+    for (double w : {-3.0, -0.2}) {    // approach speed along the bond (dv . e)
+      const Vec3 dv = w * dx / std::sqrt(r2) + Vec3(0.0, 0.3, 0.4).cross(dx);
+      double rate = 0.0;
+      const Vec3 f = TLSPH::viscosity_force(dx, dv, r2, dw, h, vol, mj, c, 0.6, q2, &rate);
+      EXPECT_EQ(f, TLSPH::viscosity_force(dx, dv, r2, dw, h, vol, mj, c, 0.6, q2));
+      // the rate times r^2 is the slope of the force along e = dx/r with respect to the
+      // relative speed w = dv . e (positive: a faster approach pushes i harder away from j)
+      const double e = 1e-6, rn = std::sqrt(r2);
+      const Vec3 dvp = dv + e * dx / rn, dvm = dv - e * dx / rn;
+      const double fp = TLSPH::viscosity_force(dx, dvp, r2, dw, h, vol, mj, c, 0.6, q2).dot(dx) / rn;
+      const double fm = TLSPH::viscosity_force(dx, dvm, r2, dw, h, vol, mj, c, 0.6, q2).dot(dx) / rn;
+      const double slope = (fp - fm) / (2 * e);
+      EXPECT_NEAR(rate * r2, slope, 1e-6 * std::fabs(slope)) << q2 << " " << w;
+    }
+  }
+  // separating bonds: no force, the q1 rate remains (a bound for the step)
+  double rate = 0.0;
+  const Vec3 f = TLSPH::viscosity_force(dx, dx, r2, dw, h, vol, mj, c, 0.6, 0.5, &rate);
+  EXPECT_EQ(f, Vec3::Zero());
+  EXPECT_GT(rate, 0.0);
+}
