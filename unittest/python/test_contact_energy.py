@@ -18,6 +18,7 @@ import pytest
 
 import stlgen
 from conftest import STEEL, header, lmp
+from test_selfcontact import BLOCKS
 
 EC = 80.0
 
@@ -102,13 +103,7 @@ def test_press_and_shear_energy_balance_on_1_and_2_ranks(tmp_path):
 
 
 # two elastic blocks, 2.5 mm apart (not bonded), collide head-on at 2 x 5 m/s
-SELF = header(box="-2 10 -2 6 -2 6", region="0 3 0 3 0 3") + """
-region b block 4.9 8.1 -0.1 3.1 -0.1 3.1 units box
-create_atoms 1 region b
-group b region b
-displace_atoms b move 0.5 0 0 units box
-group a subtract all b
-fix sc all tlsph/selfcontact stiffness 80 {extra}
+SELF = BLOCKS + """fix sc all tlsph/selfcontact stiffness 80 {extra}
 velocity a set 5 0 0
 velocity b set -5 0 0
 fix int all tlsph/integrate cfl 0.3

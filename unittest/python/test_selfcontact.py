@@ -9,13 +9,14 @@ from conftest import header, lmp, read_dump
 
 # block a: x 0..3, block b: x 5.5..8.5; the 2.5 mm gap exceeds the support radius 2.01 mm,
 # so pair tlsph does not bond them; contact at centre distance 2 R = 1 mm
-SCRIPT = header(box="-2 10 -2 6 -2 6", region="0 3 0 3 0 3") + """
+BLOCKS = header(box="-2 10 -2 6 -2 6", region="0 3 0 3 0 3") + """
 region b block 4.9 8.1 -0.1 3.1 -0.1 3.1 units box
 create_atoms 1 region b
 group b region b
 displace_atoms b move 0.5 0 0 units box
 group a subtract all b
-fix sc all tlsph/selfcontact stiffness 80
+"""
+SCRIPT = BLOCKS + """fix sc all tlsph/selfcontact stiffness 80
 velocity a set 5 0 0
 velocity b set -5 0 0
 fix int all tlsph/integrate cfl 0.3
