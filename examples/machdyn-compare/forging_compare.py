@@ -180,7 +180,10 @@ def log_stats(path):
     text = Path(path).read_text(errors="replace") if Path(path).exists() else ""
     loops = re.findall(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
     err = re.findall(r"^(ERROR.*|WARNING.*)$", text, re.M)
+    w = re.findall(r"Total wall time: (\d+):(\d+):(\d+)", text)
+    wall = (int(w[-1][0]) * 3600 + int(w[-1][1]) * 60 + int(w[-1][2])) if w else None
     return {"loop_s": sum(float(l[0]) for l in loops), "steps": sum(int(l[2]) for l in loops),
+            "wall_s": wall,
             "atoms": int(loops[-1][3]) if loops else None, "runs": len(loops),
             "messages": sorted(set(err))[:10]}
 
@@ -253,9 +256,10 @@ def upset(a):
                                 dict(variables, drive=drive, tag=tag), f"log.{tag}.lammps",
                                 a.timeout)
             print(f"  rc {runs[tag]['rc']} wall {runs[tag]['wall_s']:.1f} s", flush=True)
-        (out / "runs.json").write_text(json.dumps(runs, indent=2) + "\n")
+            (out / "runs.json").write_text(json.dumps(runs, indent=2) + "\n")
     else:
-        runs = json.loads((out / "runs.json").read_text())
+        f = out / "runs.json"
+        runs = json.loads(f.read_text()) if f.exists() else {}
     res["runs"] = runs
     A0, h0 = LX * LX, H
     hist = {}
@@ -265,6 +269,8 @@ def upset(a):
         hist[tag] = h = read_hist(out / f"force.{tag}.dat")
         fin = read_final(out / f"final.{tag}.dump")
         st = log_stats(out / f"log.{tag}.lammps")
+        if tag not in runs:     # run by hand or by an interrupted driver: wall time of the log
+            runs[tag] = {"wall_s": st["wall_s"], "command": "see the log", "rc": None}
         s, Fd, Fs = h["stroke"], h["F_die"], h["F_stress"]
         Fa = analytic_force(h0 - s, h0, A0)
         sel = s >= 0.5          # flow regime: after the ramp (elastic rise, ringing)
@@ -309,7 +315,9 @@ def upset(a):
     (out / "compare.md").write_text(md)
     print(md)
     if not a.no_doc:
-        put_doc("UPSET" if case == "upset" else "UPSET-L0-" + f"{l0:g}", md)
+        put_doc("UPSET" if case == "upset" else "UPSET-L0-" + f"{l0:g}", md,
+                " ".join(["upset"] + ([f"--l0 {l0:g}"] if l0 != 1.0 else [])
+                         + ([f"--only {a.only}"] if a.only else [])))
     return res
 
 
@@ -407,15 +415,19 @@ def read_plugin_pipe():
     if complete:
         res["stroke"] = np.array([float(r["stroke_mm"]) for r in rows])
         res["force"] = np.array([float(r["force_kN"]) for r in rows])
-        s = json.loads((d / "summary.json").read_text())
-        res["summary"] = {k: s.get(k) for k in ("particles", "steps", "stroke_mm", "peak_force_kN",
-                                                "final_force_kN", "resets", "max_plastic_strain",
-                                                "lost_particles")}
         text = (d / "log.lammps").read_text(errors="replace") if (d / "log.lammps").exists() else ""
-        loops = re.findall(r"Loop time of (\S+) on (\d+) procs for (\d+) steps", text)
-        res["summary"]["loop_s"] = sum(float(l[0]) for l in loops)
-        res["summary"]["ranks"] = int(loops[0][1]) if loops else None
-        res["source"] = "files"
+        loops = re.findall(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
+        res["summary"] = {"particles": int(loops[-1][3]) if loops else None,
+                          "steps": sum(int(l[2]) for l in loops), "stroke_mm": float(rows[-1]["stroke_mm"]),
+                          "peak_force_kN": float(res["force"].max()),
+                          "final_force_kN": float(res["force"][-1]),
+                          "resets": int(float(rows[-1]["resets"])),
+                          "max_plastic_strain": max(float(r["max_plastic_strain"]) for r in rows),
+                          "loop_s": sum(float(l[0]) for l in loops),
+                          "ranks": int(loops[0][1]) if loops else None,
+                          "csv_mtime": time.strftime("%Y-%m-%d %H:%M", time.localtime(
+                              (d / "force_stroke.csv").stat().st_mtime))}
+        res["source"] = "force_stroke.csv and log.lammps"
     else:   # doc/forging.md "Quick-run results"
         res["summary"] = {"particles": 8512, "steps": 38637, "peak_force_kN": 544.0,
                           "loop_s": 696.0, "ranks": 2, "stroke_mm": 11.0}
@@ -424,18 +436,20 @@ def read_plugin_pipe():
 
 
 def pipe(a):
-    out = OUT / "pipe"
+    case = "pipe" if a.punch == "stl" else "pipe-ppunch"
+    out = OUT / case
     out.mkdir(parents=True, exist_ok=True)
     l0 = 0.8
-    dies = pipe_dies(out / "dies", l0, a.max_edge)
+    dies = pipe_dies(OUT / "pipe" / "dies", l0, a.max_edge)
     v = dies["vars"]
     variables = dict(l0=l0, RC=v["RC"], RB=v["RB"], HB=v["HB"], gap=v["gap"], stroke=a.stroke,
                      vmax=v["vmax"], ramp=v["ramp"], nseg=10, cpulimit=a.cpu_limit,
-                     dies=str(out / "dies"))
-    res = {"case": "pipe", "variables": variables, "dies": dies}
+                     dies=str(OUT / "pipe" / "dies"))
+    res = {"case": case, "punch": a.punch, "variables": variables, "dies": dies}
+    infile = "in.pipe.machdyn" if a.punch == "stl" else "in.pipe.ppunch.machdyn"
     if not a.analyse_only:
-        print("pipe: running machdyn ...", flush=True)
-        run = lmp_run(HERE / "pipe" / "in.pipe.machdyn", out, variables, "log.machdyn.lammps",
+        print(f"{case}: running machdyn ...", flush=True)
+        run = lmp_run(HERE / "pipe" / infile, out, variables, "log.machdyn.lammps",
                       a.timeout)
         print(f"  rc {run['rc']} wall {run['wall_s']:.1f} s", flush=True)
         (out / "run.json").write_text(json.dumps(run, indent=2) + "\n")
@@ -491,13 +505,18 @@ def pipe(a):
         res["plugin"]["peak_force_within_machdyn_stroke_kN"] = float(
             p["force"][p["stroke"] <= s_m[-1] + 1e-9].max())
     res["plot"] = os.path.relpath(IMG / "machdyn-pipe-force.png", ROOT)
-    plot_pipe(h, p, IMG / "machdyn-pipe-force.png")
+    hs = {}
+    for c in ("pipe", "pipe-ppunch"):
+        if (OUT / c / "force.machdyn.dat").exists():
+            hs[c] = h if c == case else read_pipe_hist(OUT / c / "force.machdyn.dat")
+    plot_pipe(hs, p, IMG / "machdyn-pipe-force.png")
     (out / "compare.json").write_text(json.dumps(res, indent=2) + "\n")
     md = pipe_md(res)
     (out / "compare.md").write_text(md)
     print(md)
     if not a.no_doc:
-        put_doc("PIPE", md)
+        put_doc(case.upper(), md, "pipe" + (" --punch particles" if a.punch != "stl" else "")
+                + f" --cpu-limit {a.cpu_limit:g}")
     return res
 
 
@@ -522,30 +541,34 @@ def read_pipe_hist(path):
     return {c: a[:, i] for i, c in enumerate(PIPE_COLS)}
 
 
-def plot_pipe(h, p, png):
+def plot_pipe(hs, p, png):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7.0, 4.6))
+    fig, ax = plt.subplots(figsize=(7.2, 4.8))
     if "stroke" in p:
         ax.plot(p["stroke"], p["force"], color="C0", lw=1.5,
                 label="plugin (friction 0.1, resets up 0.5): punch reaction")
-    ax.plot(h["stroke"], h["F_stress"], color="C3", lw=1.5, ls="--",
-            label=r"MACHDYN (no friction, no update): $-\sum \sigma_{zz} V / z_{nose}$")
-    ax.plot(h["stroke"], h["F_die"], color="C3", lw=0.8, alpha=0.6,
-            label="MACHDYN: force on punch triangles")
-    bad = np.flatnonzero(h["inpunch"] > 0)
-    if len(bad):
-        ax.axvline(h["stroke"][bad[0]], color="C3", lw=0.8, ls=":")
-        ax.text(h["stroke"][bad[0]], ax.get_ylim()[1] * 0.95, " first particle inside punch",
-                color="C3", fontsize=8, va="top")
+    if "pipe-ppunch" in hs:
+        h = hs["pipe-ppunch"]
+        ax.plot(h["stroke"], h["F_die"], color="C3", lw=1.5,
+                label="MACHDYN, particle punch (smd/hertz): punch reaction")
+        ax.plot(h["stroke"], h["F_stress"], color="C3", lw=0.8, ls=":",
+                label=r"MACHDYN, particle punch: $-\sum \sigma_{zz} V_0 / z_{nose}$")
+    if "pipe" in hs:
+        h = hs["pipe"]
+        ax.plot(h["stroke"], h["F_die"], color="C1", lw=1.5,
+                label="MACHDYN, STL punch (smd/tri_surface): force on punch triangles")
+        ax.plot(h["stroke"], h["F_stress"], color="C1", lw=0.8, ls=":",
+                label=r"MACHDYN, STL punch: $-\sum \sigma_{zz} V_0 / z_{nose}$")
     ax.set_xlabel("punch stroke [mm]")
     ax.set_ylabel("punch force [kN]")
-    ax.set_title("seamless pipe (quick, l0 0.8 mm): plugin vs MACHDYN")
+    ax.set_title("seamless pipe (quick, l0 0.8 mm): plugin vs MACHDYN, no reference update in MACHDYN",
+                 fontsize=9)
     ax.set_xlim(0, 11.2)
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper left", fontsize=7.5)
     fig.tight_layout()
     png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(png, dpi=110)
@@ -556,9 +579,9 @@ def pipe_md(res):
     m, p = res["machdyn"], res["plugin"]
     fmt = lambda x, f="{:.1f}": "n/a" if x is None else f.format(x)
     out = ["| quantity | plugin (reference run) | MACHDYN |", "|---|---:|---:|",
-           f"| particles | {p.get('particles')} | {m['particles']} (+ {m['atoms_with_triangles'] - m['particles']} die triangles) |",
+           f"| particles | {p.get('particles')} | {m['particles']} (+ {m['atoms_with_triangles'] - m['particles']} {'die triangles' if res['punch'] == 'stl' else 'container triangles and punch particles'}) |",
            f"| stroke reached [mm] | {fmt(p.get('stroke_mm'), '{:.2f}')} | {m['last_stroke_mm']:.2f} (stopped by {m['stopped_by']}) |",
-           f"| peak punch force [kN] | {fmt(p.get('peak_force_kN'))} | {m['peak_F_stress_kN']:.1f} (stress sum), {m['peak_F_punch_kN']:.1f} (triangles) |"]
+           f"| peak punch force [kN] | {fmt(p.get('peak_force_kN'))} | {m['peak_F_stress_kN']:.1f} (stress sum), {m['peak_F_punch_kN']:.1f} ({'triangles' if res['punch'] == 'stl' else 'punch reaction'}) |"]
     if "peak_force_within_machdyn_stroke_kN" in p:
         out.append(f"| peak punch force up to MACHDYN's last stroke [kN] | "
                    f"{p['peak_force_within_machdyn_stroke_kN']:.1f} | {m['peak_F_stress_kN']:.1f} |")
@@ -577,7 +600,7 @@ def pipe_md(res):
     md = "\n".join(out) + "\n"
     if res.get("table"):
         md += ("\n| stroke [mm] | plugin force [kN] | MACHDYN stress-sum force [kN] | MACHDYN "
-               "punch-triangle force [kN] | MACHDYN max eps_p | MACHDYN particles deleted | MACHDYN "
+               "punch force (STL: on the triangles; particles: reaction) [kN] | MACHDYN max eps_p | MACHDYN particles deleted | MACHDYN "
                "particles inside punch |\n|---:|---:|---:|---:|---:|---:|---:|\n")
         for r in res["table"]:
             md += (f"| {r['stroke_mm']:.1f} | {r['plugin_F_kN']:.1f} | {r['machdyn_F_stress_kN']:.1f} | "
@@ -588,7 +611,7 @@ def pipe_md(res):
 
 # ---------------------------------------------------------------- doc
 
-def put_doc(tag, md):
+def put_doc(tag, md, cmd=None):
     """Replace the text between <!-- BEGIN tag --> and <!-- END tag --> in the doc page."""
     if not DOC.exists():
         print(f"{DOC} missing: tables not written into it")
@@ -600,7 +623,7 @@ def put_doc(tag, md):
         return
     pre, rest = text.split(b, 1)
     _, post = rest.split(e, 1)
-    gen = f"Generated by `examples/machdyn-compare/forging_compare.py {tag.lower()}`:\n\n"
+    gen = f"Generated by `examples/machdyn-compare/forging_compare.py {cmd or tag.lower()}`:\n\n"
     DOC.write_text(pre + b + "\n" + gen + md + e + post)
     print(f"updated {DOC} ({tag})")
 
@@ -615,16 +638,20 @@ def main(argv=None):
                     help="pipe: stop MACHDYN after this CPU time [s]")
     ap.add_argument("--max-edge", type=float, default=1.0,
                     help="pipe: longest triangle edge of MACHDYN's die meshes [mm]")
+    ap.add_argument("--punch", default="stl", choices=["stl", "particles"],
+                    help="pipe: MACHDYN punch as the STL die (as asked) or as a driven particle body")
     ap.add_argument("--only", default="", help="upset: comma list of runs, e.g. tlsph-dies,machdyn-layers")
     ap.add_argument("--timeout", type=float, default=1500.0, help="per LAMMPS run [s]")
     ap.add_argument("--analyse-only", action="store_true", help="reuse the runs in build/")
     ap.add_argument("--no-doc", action="store_true", help="do not touch doc/machdyn-forging.md")
     a = ap.parse_args(argv)
     if a.case == "doc":
-        for tag in ("upset", "pipe"):
+        cmds = {"upset": "upset", "upset-l0-0.5": "upset --l0 0.5 --only tlsph-dies",
+                "pipe": "pipe --cpu-limit 420", "pipe-ppunch": "pipe --punch particles --cpu-limit 840"}
+        for tag, cmd in cmds.items():
             f = OUT / tag / "compare.md"
             if f.exists():
-                put_doc(tag.upper(), f.read_text())
+                put_doc(tag.upper(), f.read_text(), cmd)
         return 0
     if a.stroke is None:
         a.stroke = 3.0 if a.case == "upset" else 11.0
