@@ -304,8 +304,11 @@ class Upset(Scene):
         "spacing converges the rest at about first order, down to the surface-layer floor of "
         "a few percent (the first particle layer at each die deforms less than the interior). "
         "Contact stiffness E_c, kernel, hourglass coefficient and support radius change the "
-        "force by less than a percent or two. A time-step factor of 0.9 is unstable (bonds "
-        "stretch past the ghost cutoff). Resets (up) are not needed to 22 % height reduction; "
+        "force by less than a percent or two. At time-step factors of 0.6 and 0.9 the "
+        "step is set by the damping limit of viscosity and viscous hourglass control (fix "
+        "tlsph/integrate keeps it below that limit), not by the CFL factor: 0.6 and 0.9 give "
+        "the same step, force and cost (0.9 was unstable before that limit). Resets (up) are "
+        "not needed to 22 % height reduction; "
         "where they happen (up 0.3) they raise the force error.")
 
     def script(self, code, p, rundir):
