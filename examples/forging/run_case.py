@@ -178,6 +178,14 @@ def stability(case, out, l0, d, frames, facts):
             if k >= 0 and d["work_J"][k] > 0:
                 c = d["contact_J"][k] if "contact_J" in d else 0.0
                 err_before = round(float((d["work_J"][k] - c - d["energy_sum_J"][k]) / d["work_J"][k]), 4)
+    # the balance on every force-stroke row once the dies have done 1 % of their final work
+    bal_rows = None
+    if "contact_J" in d and work:
+        w = d["work_J"]
+        rows = w > 0.01 * work
+        if rows.any():
+            bal = (w - d["contact_J"] - d["energy_sum_J"])[rows] / w[rows]
+            bal_rows = round(float(bal[np.argmax(np.abs(bal))]), 5)
     s = dict(
         nan_or_inf=bool(nonfinite_dump or nonfinite_csv or nonfinite_log),
         particles_start=int(created), particles_end=int(counts[-1]),
@@ -197,6 +205,7 @@ def stability(case, out, l0, d, frames, facts):
                          "friction")},
         energy_balance_rel_error=(round((work - (econ or 0.0) - esum) / work, 5) if work else None),
         energy_balance_rel_error_without_contact=(round((work - esum) / work, 4) if work else None),
+        energy_balance_worst_row=bal_rows,
         first_speed_blowup_at_mm=first_blowup_mm,
         energy_balance_rel_error_before_first_blowup=err_before,
     )

@@ -277,6 +277,7 @@ def test_forging_full_stroke(name):
     assert st["max_overlap_over_l0"] < 0.2, st
     assert st["speed_ok"], st
     assert abs(st["energy_balance_rel_error"]) < 0.02, st
+    assert abs(st["energy_balance_worst_row"]) < 0.02, st    # over the whole stroke
 
 
 def test_fracture_work_continues_across_restart(tmp_path):
