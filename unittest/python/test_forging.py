@@ -78,6 +78,7 @@ def test_case_runs_the_first_percent_of_its_stroke(forging_run, name):
     # energy balance (issue 8): die work = billet energy + what the contacts took up
     assert st["contact_energy_J"] > 0
     assert abs(st["energy_balance_rel_error"]) < 0.02, st
+    assert abs(st["energy_balance_worst_row"]) < 0.02, st
 
 
 @pytest.mark.parametrize("name", CASES)
