@@ -321,6 +321,15 @@ def upset(a):
     return res
 
 
+
+def save_plot(fig, png):
+    fig.tight_layout()
+    png.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(png, dpi=110)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+
+
 def plot_upset(hist, h0, A0, png, l0=1.0):
     import matplotlib
     matplotlib.use("Agg")
@@ -346,10 +355,7 @@ def plot_upset(hist, h0, A0, png, l0=1.0):
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend(loc="center right", fontsize=8)
-    fig.tight_layout()
-    png.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png, dpi=110)
-    plt.close(fig)
+    save_plot(fig, png)
 
 
 def upset_md(res):
@@ -569,10 +575,7 @@ def plot_pipe(hs, p, png):
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend(loc="upper left", fontsize=7.5)
-    fig.tight_layout()
-    png.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png, dpi=110)
-    plt.close(fig)
+    save_plot(fig, png)
 
 
 def pipe_md(res):
