@@ -825,12 +825,13 @@ template <int FL> void PairTLSPH::eval()
           if (damp_dt) damp += rate * dx * dx.transpose();
         }
         if (FL & HG) {
+          double rate = 0.0;
           const Vec3 fh = hg_plastic
-              ? hourglass_viscous_force(Fd, dX, dx, dv, r2, hgc * b[BCol::B_W])
+              ? hourglass_viscous_force(Fd, dX, dx, dv, r2, hgc * b[BCol::B_W],
+                                        damp_dt ? &rate : nullptr)
               : hourglass_force(F, dX, dx, r2, hgc * b[BCol::B_W]);
           fij += fh;
-          if (damp_dt && hg_plastic)
-            damp += (hourglass_viscous_damping(dX, hgc * b[BCol::B_W]) / r2) * dx * dx.transpose();
+          if (damp_dt && hg_plastic) damp += rate * dx * dx.transpose();
           if (FL & OUT)    // for its work (tally_hourglass_work)
             for (int k = 0; k < 3; k++) {
               hgforce[3 * i + k] += fh[k];

@@ -49,18 +49,15 @@ inline Vec3 hourglass_force(const Mat3 &Fi, const Vec3 &dX, const Vec3 &dx, doub
 // part of the bond motion is damped instead of resisted elastically (an elastic penalty
 // of stiffness Hg E would oppose the flow itself). This side's half: the rate of the
 // error of Eq. 17, F-dot_i X_ij - v_ij, projected on the bond, with the coefficient
-// Hg/4 rho0 c0 V_i V_j W / |X_ij| (force per unit velocity).
+// Hg/4 rho0 c0 V_i V_j W / |X_ij| (force per unit velocity). With rate, also its damping
+// rate over r^2 for the step limit: that coefficient over r^2.
 inline Vec3 hourglass_viscous_force(const Mat3 &Fdi, const Vec3 &dX, const Vec3 &dx,
-                                    const Vec3 &dv, double r2, double coeff_vvw)
+                                    const Vec3 &dv, double r2, double coeff_vvw,
+                                    double *rate = nullptr)
 {
-  const double e_dx = (Fdi * dX - dv).dot(dx);
-  return (-coeff_vvw * e_dx / (std::sqrt(dX.squaredNorm()) * r2)) * dx;
-}
-
-// Damping rate of hourglass_viscous_force: force per unit relative speed along the bond
-inline double hourglass_viscous_damping(const Vec3 &dX, double coeff_vvw)
-{
-  return coeff_vvw / dX.norm();
+  const double e_dx = (Fdi * dX - dv).dot(dx), den = std::sqrt(dX.squaredNorm()) * r2;
+  if (rate) *rate = coeff_vvw / den;
+  return (-coeff_vvw * e_dx / den) * dx;
 }
 
 }    // namespace TLSPH

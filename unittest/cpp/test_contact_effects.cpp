@@ -1,7 +1,7 @@
 // Unit tests for tlsph_contact.h and tlsph_effects.h: the contact law's stored energy is the
 // integral of its force (through the stiffening at delta_s = R/5), its stiffness is the
 // force's slope, and the artificial viscosity's damping rate is the slope of its force
-// with respect to the approach speed along the bond.
+// with respect to the approach speed along the bond, and so is the viscous hourglass form's.
 #include "tlsph_contact.h"
 #include "tlsph_effects.h"
 
@@ -73,5 +73,23 @@ TEST(Viscosity, DampingRateIsTheSlopeOfTheForceAlongTheBond)
   double rate = 0.0;
   const Vec3 f = TLSPH::viscosity_force(dx, dx, r2, dw, h, vol, mj, c, 0.6, 0.5, &rate);
   EXPECT_EQ(f, Vec3::Zero());
+  EXPECT_GT(rate, 0.0);
+}
+
+TEST(Hourglass, ViscousDampingRateIsTheSlopeOfTheForceAlongTheBond)
+{
+  const Vec3 dx(0.9, 0.2, -0.1), dX(1.0, 0.1, 0.0);
+  TLSPH::Mat3 Fd;
+  Fd << 0.1, -0.3, 0.0, 0.2, 0.05, 0.1, 0.0, 0.4, -0.2;
+  const double r2 = dx.squaredNorm(), rn = std::sqrt(r2), coeff = 3.7;
+  const Vec3 dv(0.5, -1.0, 0.3);
+  double rate = 0.0;
+  const Vec3 f = TLSPH::hourglass_viscous_force(Fd, dX, dx, dv, r2, coeff, &rate);
+  EXPECT_EQ(f, TLSPH::hourglass_viscous_force(Fd, dX, dx, dv, r2, coeff));
+  const double e = 1e-6;
+  const double fp = TLSPH::hourglass_viscous_force(Fd, dX, dx, dv + e * dx / rn, r2, coeff).dot(dx) / rn;
+  const double fm = TLSPH::hourglass_viscous_force(Fd, dX, dx, dv - e * dx / rn, r2, coeff).dot(dx) / rn;
+  const double slope = (fp - fm) / (2 * e);
+  EXPECT_NEAR(rate * r2, slope, 1e-6 * std::fabs(slope));
   EXPECT_GT(rate, 0.0);
 }
