@@ -20,8 +20,8 @@ summary = src / "summary.json"
 if summary.exists():
     data = json.loads(summary.read_text())
     lines += ["| case | host | mode | ranks | steps | atoms | NaN/Inf | lost | det F <= 0 | max pen. / l0 |"
-              " v max (bound) | max hg error | energy mismatch | closed | other |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              " v max (bound) | max hg error | energy mismatch | other |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for key in sorted(data):
         r = data[key]
         e = r["energy"]
@@ -41,7 +41,7 @@ if summary.exists():
             f"{'no' if r['finite'] else 'YES'} | {r['lost']} | {r['detF_particles']} | "
             f"{fmt(r.get('max_penetration_l0'))} | {r['vmax']:.4g} ({r['vbound']:g}) | "
             f"{fmt(r.get('hgerror_max'))} | "
-            f"{100 * e['mismatch']:+.2f} % | {'yes' if e['closed'] else 'no'} | {'; '.join(other)} |")
+            f"{100 * e['mismatch']:+.2f} % | {'; '.join(other)} |")
     lines.append("")
     lines.append("Energy terms at the end (J): ")
     lines.append("")

@@ -78,8 +78,7 @@ fix int all tlsph/integrate cfl 0.3
 variable pen equal f_die[13]
 fix pen all ave/time 1 1 1 v_pen file pen.txt
 """ + ENERGY.format(extra="f_die[10] f_die[11] f_die[14]") + f"thermo 20\nrun {steps}\n"
-    return s, dict(vbound=400.0, closed=True, external="f_die[10]", contact="f_die[14]",
-                   stl=True)
+    return s, dict(vbound=400.0, external="f_die[10]", contact="f_die[14]", stl=True)
 
 
 def tension(full):
@@ -104,7 +103,7 @@ variable power equal "5*f_fb[3] - 5*f_ft[3]"
 fix wext all ave/time 1 1 1 v_power file power.txt
 """ + ENERGY.format(extra="v_power c_dmax") + f"thermo 20\nrun {steps}\n" + \
         "write_dump all custom final.dump id z modify format float %.15g\n"
-    return s, dict(vbound=50.0, closed=True, external="power", separation=True)
+    return s, dict(vbound=50.0, external="power", separation=True)
 
 
 def vibration(full):
@@ -118,7 +117,7 @@ velocity all set v_vb 0 0
 velocity all zero linear
 fix int all tlsph/integrate cfl 0.3
 """ + ENERGY.format(extra="") + f"thermo {steps // 200}\nrun {steps}\n"
-    return s, dict(vbound=10.0, closed=True, external=None)
+    return s, dict(vbound=10.0, external=None)
 
 
 def spin(full):
@@ -134,7 +133,7 @@ velocity all set v_wx v_wy 0
 fix int all tlsph/integrate cfl 0.3
 variable lz equal angmom(all,z)
 """ + ENERGY.format(extra="v_lz") + f"thermo 20\nrun {steps}\n"
-    return s, dict(vbound=100.0, closed=True, external=None, angmom="v_lz")
+    return s, dict(vbound=100.0, external=None, angmom="v_lz")
 
 
 def edges(full):
@@ -155,8 +154,7 @@ variable wdie equal f_low[10]+f_top[10]
 variable econ equal f_low[14]+f_top[14]
 """ + ENERGY.format(extra="v_wdie v_econ f_reset[1] f_reset[2]") + f"thermo 20\nrun {steps}\n" + \
         "write_dump all custom resets.dump id x y z f_state[24] modify format float %.15g\n"
-    return s, dict(vbound=50.0, closed=True, external="v_wdie", contact="v_econ", stl=True,
-                   resets=True)
+    return s, dict(vbound=50.0, external="v_wdie", contact="v_econ", stl=True, resets=True)
 
 
 CASES = {"impact_300ms": impact, "impact_300ms_Ec200": lambda full: impact(full, 200), "tension_separation": tension, "vibration": vibration,
@@ -195,8 +193,7 @@ def measure(name, run, opts):
                          kinetic=float(th["c_en[1]"][-1]), elastic=float(th["c_en[2]"][-1]),
                          plastic=float(th["c_en[3]"][-1]), viscous=float(th["c_en[4]"][-1]),
                          hourglass=float(th["c_en[5]"][-1]), fracture=float(th["c_en[7]"][-1]),
-                         contact=contact, mismatch=float((e[-1] - e0 + contact - wext) / scale),
-                         closed=opts["closed"])
+                         contact=contact, mismatch=float((e[-1] - e0 + contact - wext) / scale))
     if "angmom" in opts:
         L = th[opts["angmom"]]
         res["angmom_drift"] = float(np.abs(L - L[0]).max() / abs(L[0]))
@@ -252,8 +249,7 @@ def test_hard_case(tmp_path, name, np_ranks):
         assert res["angmom_drift"] < 1e-6, res
     if opts.get("separation"):
         assert res["largest_gap_l0"] > 2.01, res    # separated: no bond spans the gap (skr 2.01)
-    if opts["closed"]:
-        assert abs(res["energy"]["mismatch"]) < 0.02, res["energy"]
+    assert abs(res["energy"]["mismatch"]) < 0.02, res["energy"]
 
 
 
