@@ -555,18 +555,16 @@ def plot_pipe(hs, p, png):
     if "stroke" in p:
         ax.plot(p["stroke"], p["force"], color="C0", lw=1.5,
                 label="plugin (friction 0.1, resets up 0.5): punch reaction")
-    if "pipe-ppunch" in hs:
-        h = hs["pipe-ppunch"]
-        ax.plot(h["stroke"], h["F_die"], color="C3", lw=1.5,
-                label="MACHDYN, particle punch (smd/hertz): punch reaction")
-        ax.plot(h["stroke"], h["F_stress"], color="C3", lw=0.8, ls=":",
-                label=r"MACHDYN, particle punch: $-\sum \sigma_{zz} V_0 / z_{nose}$")
-    if "pipe" in hs:
-        h = hs["pipe"]
-        ax.plot(h["stroke"], h["F_die"], color="C1", lw=1.5,
-                label="MACHDYN, STL punch (smd/tri_surface): force on punch triangles")
-        ax.plot(h["stroke"], h["F_stress"], color="C1", lw=0.8, ls=":",
-                label=r"MACHDYN, STL punch: $-\sum \sigma_{zz} V_0 / z_{nose}$")
+    for key, color, punch, pair, force in (
+            ("pipe-ppunch", "C3", "particle punch", "smd/hertz", "punch reaction"),
+            ("pipe", "C1", "STL punch", "smd/tri_surface", "force on punch triangles")):
+        if key not in hs:
+            continue
+        h = hs[key]
+        ax.plot(h["stroke"], h["F_die"], color=color, lw=1.5,
+                label=f"MACHDYN, {punch} ({pair}): {force}")
+        ax.plot(h["stroke"], h["F_stress"], color=color, lw=0.8, ls=":",
+                label=rf"MACHDYN, {punch}: $-\sum \sigma_{{zz}} V_0 / z_{{nose}}$")
     ax.set_xlabel("punch stroke [mm]")
     ax.set_ylabel("punch force [kN]")
     ax.set_title("seamless pipe (quick, l0 0.8 mm): plugin vs MACHDYN, no reference update in MACHDYN",
