@@ -32,7 +32,7 @@ class FixTLSPHState : public Fix {
   };
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {
-    B_W = 0,     // partner volume times kernel value, V_j W(|X_ij|)
+    B_WL = 0,    // partner volume times kernel value over the reference length, V_j W(|X_ij|) / |X_ij|
     B_DW = 1,    // kernel slope W'(|X_ij|)
     B_G = 2,     // corrected gradient g_ij = V_j M_i^-T grad W(X_ij)  (3)
     B_DX = 5,    // reference separation X_ij = X_j - X_i (3)

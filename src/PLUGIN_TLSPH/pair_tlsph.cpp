@@ -397,7 +397,7 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     for_partners(i, scale[i], [&](int j, const Vec3 &dX, double r, double h) {
       double *b = state->bond[i] + n * NBOND;
       b[BCol::B_V] = st[j][Col::VOL0];
-      b[BCol::B_W] = st[j][Col::VOL0] * kernel.w(r, h);
+      b[BCol::B_WL] = st[j][Col::VOL0] * kernel.w(r, h) / r;
       b[BCol::B_DW] = kernel.dw(r, h);
       for (int k = 0; k < 3; k++) b[BCol::B_DX + k] = dX[k];
       state->partner[i][n++] = tag[j];
@@ -696,6 +696,10 @@ bool PairTLSPH::deformation(int i, Mat3 &F) const
 template <int FL> void PairTLSPH::eval()
 {
   double **x = atom->x, **v = atom->v, **f = atom->f;
+  // x, v, f as flat arrays (LAMMPS allocates each as one block): one load less per partner
+  using CMap3 = Eigen::Map<const Vec3>;
+  const double *x0 = atom->nmax ? x[0] : nullptr, *v0 = atom->nmax ? v[0] : nullptr;
+  double *f0 = atom->nmax ? f[0] : nullptr;
   const int *type = atom->type, *mask = atom->mask;
   const double *rmass = atom->rmass, *mass = atom->mass;
   const int nlocal = atom->nlocal, gbit = state->groupbit, dim = domain->dimension;
@@ -729,8 +733,8 @@ template <int FL> void PairTLSPH::eval()
       const int j = jl[p];
       const double *b = bd + p * NBOND;
       const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
-      const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
-      const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
+      const Vec3 dx = CMap3(x0 + 3 * j) - xi;
+      const Vec3 dv = CMap3(v0 + 3 * j) - vi;
       F.noalias() += dx * g.transpose();
       Fd.noalias() += dv * g.transpose();
       if (PAIRWISE) {
@@ -827,9 +831,9 @@ template <int FL> void PairTLSPH::eval()
         if (FL & HG) {
           double rate = 0.0;
           const Vec3 fh = hg_plastic
-              ? hourglass_viscous_force(Fd, dX, dx, dv, r2, hgc * b[BCol::B_W],
+              ? hourglass_viscous_force(Fd, dX, dx, dv, r2, hgc * b[BCol::B_WL],
                                         damp_dt ? &rate : nullptr)
-              : hourglass_force(F, dX, dx, r2, hgc * b[BCol::B_W]);
+              : hourglass_force(F, dX, dx, r2, hgc * b[BCol::B_WL]);
           fij += fh;
           if (damp_dt && hg_plastic) damp += rate * dx * dx.transpose();
           if (FL & OUT)    // for its work (tally_hourglass_work)
@@ -839,18 +843,14 @@ template <int FL> void PairTLSPH::eval()
             }
         }
         if (FL & OUT) {
-          hg_num += b[BCol::B_W] * (F * dX - dx).norm() / dX.norm();
-          hg_den += b[BCol::B_W];
+          hg_num += b[BCol::B_WL] * (F * dX - dx).norm();    // weight V_j W = B_WL |X_ij|
+          hg_den += b[BCol::B_WL] * dX.norm();
         }
       }
       fi += fij;
-      f[j][0] -= fij[0];
-      f[j][1] -= fij[1];
-      f[j][2] -= fij[2];
+      Eigen::Map<Vec3>(f0 + 3 * j) -= fij;
     }
-    f[i][0] += fi[0];
-    f[i][1] += fi[1];
-    f[i][2] += fi[2];
+    Eigen::Map<Vec3>(f0 + 3 * i) += fi;
     if ((FL & (VISC | HG)) && damp_dt) dtdamp = std::min(dtdamp, damping_dt_limit(damp, mi));
 
     if ((FL & FAIL) && !gone.empty()) {    // the bonds act this step, then separate

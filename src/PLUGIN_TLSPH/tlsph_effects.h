@@ -37,27 +37,29 @@ inline Vec3 viscosity_force(const Vec3 &dx, const Vec3 &dv, double r2, double dw
 
 // Hourglass control, Eq. 16-18, this side's half: error of the ideal separation F_i X_ij
 // projected on the current bond, restoring force along the bond of magnitude
-// Hg/4 E V_i V_j W |(F_i X_ij - x_ij) . e| / |X_ij|^2 (r2 = |x_ij|^2: one division, no root).
+// Hg/4 E V_i V_j W |(F_i X_ij - x_ij) . e| / |X_ij|^2 (r2 = |x_ij|^2). coeff_vvw_l is
+// Hg/4 E V_i V_j W / |X_ij|, the per-bond constant the viscous form below needs whole.
 inline Vec3 hourglass_force(const Mat3 &Fi, const Vec3 &dX, const Vec3 &dx, double r2,
-                            double coeff_vvw)
+                            double coeff_vvw_l)
 {
   const Vec3 eps = Fi * dX - dx;              // Eq. 16-17, this side
-  return (-coeff_vvw * eps.dot(dx) / (dX.squaredNorm() * r2)) * dx;    // Eq. 18
+  return (-coeff_vvw_l * eps.dot(dx) / (std::sqrt(dX.squaredNorm()) * r2)) * dx;    // Eq. 18
 }
 
 // Hourglass control in plastic flow: once a particle flows plastically, the non-affine
 // part of the bond motion is damped instead of resisted elastically (an elastic penalty
 // of stiffness Hg E would oppose the flow itself). This side's half: the rate of the
 // error of Eq. 17, F-dot_i X_ij - v_ij, projected on the bond, with the coefficient
-// Hg/4 rho0 c0 V_i V_j W / |X_ij| (force per unit velocity). With rate, also its damping
-// rate over r^2 for the step limit: that coefficient over r^2.
+// coeff_vvw_l = Hg/4 rho0 c0 V_i V_j W / |X_ij| (force per unit velocity; a per-bond constant,
+// so no root here). With rate, also its damping rate over r^2 for the step limit: that
+// coefficient over r^2.
 inline Vec3 hourglass_viscous_force(const Mat3 &Fdi, const Vec3 &dX, const Vec3 &dx,
-                                    const Vec3 &dv, double r2, double coeff_vvw,
+                                    const Vec3 &dv, double r2, double coeff_vvw_l,
                                     double *rate = nullptr)
 {
-  const double e_dx = (Fdi * dX - dv).dot(dx), den = std::sqrt(dX.squaredNorm()) * r2;
-  if (rate) *rate = coeff_vvw / den;
-  return (-coeff_vvw * e_dx / den) * dx;
+  const double e_dx = (Fdi * dX - dv).dot(dx), inv = 1.0 / r2;
+  if (rate) *rate = coeff_vvw_l * inv;
+  return (-coeff_vvw_l * e_dx * inv) * dx;
 }
 
 }    // namespace TLSPH

@@ -57,12 +57,15 @@ inline bool polar_decomposition(const Mat3 &F, Mat3 &R, Mat3 &U)
     const double det = X.col(0).dot(cof.col(0));
     // the first pass sees det F (NaN/inf if F is not finite); later ones stay > 0 barring overflow
     if (!(det > 0.0) || !std::isfinite(det)) return false;
-    // g = det^(-1/3); skipped where it would be within 3e-4 of 1 anyway (the usual near-rotation F)
-    const double g = (scale && std::fabs(det - 1.0) > 1e-3) ? 1.0 / std::cbrt(det) : 1.0;
+    // g = det^(-1/3) takes out a volume change; skipped below 5 % (within 1.7 % of 1: no
+    // fewer iterations, and nearly incompressible metal stays there)
+    const double g = (scale && std::fabs(det - 1.0) > 0.05) ? 1.0 / std::cbrt(det) : 1.0;
     const Mat3 Xn = (0.5 * g) * X + (0.5 / (g * det)) * cof;
     const double diff2 = (Xn - X).squaredNorm();
     X = Xn;
-    if (diff2 < 1e-28) break;            // ||X_new - X||_F < 1e-14
+    // the iteration is quadratic near the end: the error after a step of size d is about
+    // d^2/2, so a step below 1e-7 leaves X within about 5e-15 of R
+    if (diff2 < 1e-14) break;
     if (diff2 < 1e-4) scale = false;     // converging (< 1e-2): plain Newton is quadratic from here
   }
   R = X;
