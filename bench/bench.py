@@ -390,6 +390,9 @@ def fmt_table(summary):
         if h.get("disabled_effects"):
             lines.append("  effects off by keyword vs left out: "
                          f"{h['disabled_effects']['cpu_percent_over_keyword_left_out']:+.1f} % CPU")
+        if h.get("instructions_disabled_effects"):
+            lines.append("  effects off by keyword vs left out, instructions executed: "
+                         f"{h['instructions_disabled_effects']['percent_off_over_left_out']:+.4f} %")
         lines.append("  plugin effect costs, us per particle-step (marginal): loop time | CPU time")
         for e in h["plugin_effect_costs"]:
             marg = cmarg = ""
@@ -508,6 +511,13 @@ def write_doc(summary, path):
                      f"time, {de['loop_percent_over_keyword_left_out']:+.1f} % loop time "
                      f"(target {de['target']}; the step's loops are compiled per effect set, so "
                      "the two runs execute the same code).\n")
+        ic = h.get("instructions_disabled_effects")
+        if ic:
+            L.append(f"The same pair counted in instructions executed, which no other job on the "
+                     f"machine can disturb (valgrind cachegrind, whole run, {ic['steps']} steps): "
+                     f"{ic['left_out']['instructions']:,} with the keywords left out, "
+                     f"{ic['off_by_keyword']['instructions']:,} with them off by keyword: "
+                     f"{ic['percent_off_over_left_out']:+.4f} %.\n")
         pr = h.get("profile")
         if pr:
             L.append("Where the time goes (plugin, 3456 particles, q1 0.6, Hg 10, 1 rank; "
@@ -575,6 +585,39 @@ def profile(host, outdir):
             "top": rows[:12]}
 
 
+def instruction_counts(host, outdir, steps=100):
+    """The disabled-effect check without timing noise: instructions executed (valgrind
+    `--tool=cachegrind --cache-sim=no`, deterministic) by the whole run of the small block,
+    effects off by keyword against the keywords left out (None without valgrind)."""
+    vg = shutil.which("valgrind")
+    if vg is None:
+        return None
+    cache = Path(os.environ.get("TLSPH_CACHE", Path.home() / ".cache" / "tlsph"))
+    hosts_env = dict(l.split("=", 1) for l in (cache / "hosts.env").read_text().splitlines()
+                     if "=" in l and not l.startswith("#"))
+    res = {}
+    for key, tail in (("left_out", PLUGIN_EFFECTS[1][1]), ("off_by_keyword", DISABLED_TAIL)):
+        case = Case(f"instructions {key}", "plugin", host, 1,
+                    plugin_input(*SMALL, steps, tail), outdir)
+        env = dict(os.environ, OMP_NUM_THREADS="1", TLSPH_BUILD_DIR=str(case.build))
+        exe, libdir = hosts_env[f"{host.upper()}_LMP"], hosts_env[f"{host.upper()}_LIBDIR"]
+        env["LD_LIBRARY_PATH"] = libdir + ":" + env.get("LD_LIBRARY_PATH", "")
+        env["LAMMPS_PLUGIN_PATH"] = str(case.build)
+        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+        cmd = [vg, "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null",
+               exe, "-in", "in.lmp", "-log", "log.lammps", "-screen", "none"]
+        p = subprocess.run(cmd, cwd=case.dir, env=env, capture_output=True, text=True)
+        m = re.search(r"I\s+refs:\s+([\d,]+)", p.stderr)
+        if p.returncode != 0 or not m:
+            return None
+        res[key] = {"instructions": int(m.group(1).replace(",", "")), "pair_coeff": tail,
+                    "command": f"cd {case.dir} && " + " ".join(cmd)}
+    res["percent_off_over_left_out"] = 100.0 * (res["off_by_keyword"]["instructions"] /
+                                                res["left_out"]["instructions"] - 1.0)
+    res["steps"] = steps
+    return res
+
+
 def machine():
     cpu = platform.processor() or ""
     try:
@@ -622,6 +665,7 @@ def main(argv=None):
             load = os.getloadavg()
             hs = bench_host(h, out, a.reps)
             hs["profile"] = profile(h, out)
+            hs["instructions_disabled_effects"] = instruction_counts(h, out)
             hs["loadavg_1min_before_after"] = [load[0], os.getloadavg()[0]]
             hs["lammps"] = next(v["lammps"] for v in hs["measurements"].values())
             summary["hosts"][h] = hs
