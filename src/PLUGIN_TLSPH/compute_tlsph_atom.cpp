@@ -48,7 +48,6 @@ void ComputeTLSPHAtom::init()
 {
   pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
   if (!pair) error->all(FLERR, "Compute {} requires pair_style tlsph", style);
-  pair->request_output();
 }
 
 void ComputeTLSPHAtom::compute_peratom()
@@ -68,11 +67,16 @@ void ComputeTLSPHAtom::compute_peratom()
     }
   }
   const int ncols = size_peratom_cols ? size_peratom_cols : 1;
-  const bool have = pair->defgrad != nullptr;
+  // from the positions and history now (the end of the step, after any reset); a particle
+  // without active partners (every bond broken) has no F: zeros, unless the compute says
+  // it reads no field
+  const bool have = state && state->built;
   for (int i = 0; i < atom->nlocal; i++) {
     double *row = size_peratom_cols ? out[i] : &outvec[i];
     for (int k = 0; k < ncols; k++) row[k] = 0.0;
-    if (have && (atom->mask[i] & groupbit) && state->ntags(i) > 0) fill(i, row);
+    if (have && (atom->mask[i] & groupbit) && state->ntags(i) > 0 &&
+        (state->npartner[i] > 0 || !reads_fields()))
+      fill(i, row);
   }
 }
 
@@ -83,7 +87,8 @@ bool ComputeTLSPHAtom::has(const char *keyword) const
 
 TLSPH::Mat3 ComputeTLSPHAtom::defgrad(int i) const
 {
-  const TLSPH::Mat3 F = TLSPH::mat_from9(pair->defgrad[i]);
+  TLSPH::Mat3 F;
+  pair->deformation(i, F);
   if (!has("total")) return F;
   return F * TLSPH::mat_from9(&state->state[i][FixTLSPHState::FTOT]);
 }

@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    TLSPH plugin: common base of the per-atom TLSPH computes. A derived compute names its
-   columns and fills one row per particle from the pair's per-step outputs, which the pair
-   stores only while at least one such compute exists.
+   columns and fills one row per particle from the pair's fields (F, stress, hourglass
+   error), which the pair evaluates when the compute is invoked: a step stores none of them.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_COMPUTE_TLSPH_ATOM_H
@@ -30,6 +30,7 @@ class ComputeTLSPHAtom : public Compute {
   class PairTLSPH *pair;
   class FixTLSPHState *state;
   virtual void fill(int i, double *row) = 0;
+  virtual bool reads_fields() const { return true; }    // fill needs F (active partners)
   bool has(const char *keyword) const;    // was the keyword given
   // deformation gradient of particle i: since the last reset, or with 'total' since the start
   TLSPH::Mat3 defgrad(int i) const;

@@ -16,6 +16,7 @@ class ComputeTLSPHDamage : public ComputeTLSPHAtom {
 
  protected:
   void fill(int i, double *row) override;
+  bool reads_fields() const override { return false; }    // bond counts only
 };
 
 }    // namespace LAMMPS_NS

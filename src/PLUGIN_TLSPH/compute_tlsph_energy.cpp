@@ -40,7 +40,7 @@ void ComputeTLSPHEnergy::init()
 {
   pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
   if (!pair) error->all(FLERR, "Compute tlsph/energy requires pair_style tlsph");
-  pair->request_output();
+  pair->request_tally();
 }
 
 void ComputeTLSPHEnergy::compute_vector()

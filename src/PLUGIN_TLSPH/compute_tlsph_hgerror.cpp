@@ -12,5 +12,7 @@ using namespace LAMMPS_NS;
 
 void ComputeTLSPHHgerror::fill(int i, double *row)
 {
-  row[0] = pair->hgerror[i];
+  TLSPH::Mat3 F;
+  pair->deformation(i, F);
+  row[0] = pair->hourglass_error(i, F);
 }

@@ -12,9 +12,10 @@ using namespace TLSPH;
 
 void ComputeTLSPHStress::fill(int i, double *row)
 {
-  const double *s = pair->cauchy[i];
-  for (int k = 0; k < 6; k++) row[k] = s[k];
-  const Mat3 sigma = sym_from6(s);
+  Mat3 F;
+  pair->deformation(i, F);
+  const Mat3 sigma = pair->cauchy_stress(i, F);
+  sym_to6(sigma, row);
   row[6] = von_mises(sigma);
   row[7] = -sigma.trace() / 3.0;
 }

@@ -125,10 +125,6 @@ void FixTLSPHReset::reset_bodies(const std::vector<int> &tripped)
     sym_to6(R * sym_from6(&st[i][Col::SDEV]) * R.transpose(), &st[i][Col::SDEV]);
     st[i][Col::VOL0] *= F.determinant();
     st[i][Col::NRESET] += 1.0;
-    if (pair->defgrad) {    // this step's outputs refer to the new reference already
-      for (int k = 0; k < 9; k++) pair->defgrad[i][k] = (k % 4 == 0) ? 1.0 : 0.0;
-      pair->hgerror[i] = 0.0;
-    }
   }
   pair->build_partners(&only);
   MPI_Allreduce(&count, &last_count, 1, MPI_LMP_BIGINT, MPI_SUM, world);

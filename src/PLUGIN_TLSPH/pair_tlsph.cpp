@@ -48,10 +48,10 @@ static inline double elastic_energy(const Material &m, const Mat3 &s, double J, 
 }
 
 PairTLSPH::PairTLSPH(LAMMPS *lmp) :
-    Pair(lmp), defgrad(nullptr), cauchy(nullptr), hgerror(nullptr), work_plastic(0.0),
+    Pair(lmp), work_plastic(0.0),
     work_viscous(0.0), work_hourglass(0.0), work_fracture(0.0), energy_elastic(0.0), state(nullptr),
-    tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), output_requested(0),
-    nmax_out(0), dt_crit(0.0), dt_damp(1.0e300), damping_requested(false), nbad_all(0), maxwarn(10), reset_up(0.0),
+    tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), tally_requested(0),
+    dt_crit(0.0), dt_damp(1.0e300), damping_requested(false), nbad_all(0), maxwarn(10), reset_up(0.0),
     reset_length(0.0), nmax_trip(0), spacing_stale(true)
 {
   single_enable = 0;
@@ -65,9 +65,6 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
 
 PairTLSPH::~PairTLSPH()
 {
-  memory->destroy(defgrad);
-  memory->destroy(cauchy);
-  memory->destroy(hgerror);
   memory->destroy(tripratio);
   if (allocated) {
     memory->destroy(setflag);
@@ -524,15 +521,6 @@ void PairTLSPH::report_bad(const std::vector<tagint> &ids, const char *what)
 
 /* ---------------------------------------------------------------------- */
 
-void PairTLSPH::grow_output()
-{
-  if (atom->nmax <= nmax_out) return;
-  nmax_out = atom->nmax;
-  memory->grow(defgrad, nmax_out, 9, "tlsph:defgrad");
-  memory->grow(cauchy, nmax_out, 6, "tlsph:cauchy");
-  memory->grow(hgerror, nmax_out, "tlsph:hgerror");
-}
-
 template <size_t... FL> constexpr auto PairTLSPH::eval_table(std::index_sequence<FL...>)
 {
   using Eval = void (PairTLSPH::*)();
@@ -546,9 +534,7 @@ void PairTLSPH::compute(int eflag, int vflag)
   if (!state->built) build_partners();
   else if (neighbor->ago == 0) resolve_partners();
   if (spacing_stale || neighbor->ago == 0) refresh_spacing();    // V0 or atom order changed
-  if (output_requested) grow_output();
-
-  int fl = output_requested ? OUT : 0;
+  int fl = tally_requested ? OUT : 0;
   bool fail_plastic = false;
   for (int t = 1; t <= atom->ntypes; t++) {
     if (mat[t].q1 > 0.0 || mat[t].q2 > 0.0) fl |= VISC;
@@ -693,6 +679,36 @@ bool PairTLSPH::deformation(int i, Mat3 &F) const
   return F.determinant() > 0.0;
 }
 
+// Cauchy stress of particle i at its deformation F (Eq. 19) from the unrotated deviator and
+// the EOS; zero for an inverted particle, which gets no stress force either
+Mat3 PairTLSPH::cauchy_stress(int i, const Mat3 &F) const
+{
+  Mat3 R, U;
+  const double J = F.determinant();
+  if (!(J > 0.0) || !polar_decomposition(F, R, U)) return Mat3::Zero();
+  const double *st = state->state[i];
+  const double p = eos_pressure(mat[atom->type[i]], J * st[Col::VOL0] / st[Col::VOLINIT]);
+  return R * (sym_from6(&st[Col::SDEV]) - p * Mat3::Identity()) * R.transpose();
+}
+
+// hourglass error of particle i (Eq. 16-17, this side): the mean of |F X_ij - x_ij| / |X_ij|
+// over its partners, weighted by V_j W(|X_ij|) = B_WL |X_ij|
+double PairTLSPH::hourglass_error(int i, const Mat3 &F) const
+{
+  double **x = atom->x;
+  const Vec3 xi(x[i][0], x[i][1], x[i][2]);
+  double num = 0.0, den = 0.0;
+  for (int p = 0; p < state->npartner[i]; p++) {
+    const int j = state->jlocal[i][p];
+    const double *b = state->bond[i] + p * NBOND;
+    const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
+    const Vec3 dx = Vec3(x[j][0], x[j][1], x[j][2]) - xi;
+    num += b[BCol::B_WL] * (F * dX - dx).norm();
+    den += b[BCol::B_WL] * dX.norm();
+  }
+  return den > 0.0 ? num / den : 0.0;
+}
+
 template <int FL> void PairTLSPH::eval()
 {
   double **x = atom->x, **v = atom->v, **f = atom->f;
@@ -807,7 +823,6 @@ template <int FL> void PairTLSPH::eval()
     // 1e-3, the switch MACHDYN uses), then the viscous form
     const bool hg_plastic = st[i][Col::EPSP] > HG_PLASTIC_STRAIN;
     const double hgc = 0.25 * m.Hg * vol0 * (hg_plastic ? m.rho0 * m.c0 : m.E);
-    double hg_num = 0.0, hg_den = 0.0;
     Mat3 damp = Mat3::Zero();    // sum_j c_ij e_ij (x) e_ij of the velocity-damping forces
     Vec3 fi = Vec3::Zero();
     for (int p = 0; p < n; p++) {
@@ -842,10 +857,6 @@ template <int FL> void PairTLSPH::eval()
               hgforce[3 * j + k] -= fh[k];
             }
         }
-        if (FL & OUT) {
-          hg_num += b[BCol::B_WL] * (F * dX - dx).norm();    // weight V_j W = B_WL |X_ij|
-          hg_den += b[BCol::B_WL] * dX.norm();
-        }
       }
       fi += fij;
       Eigen::Map<Vec3>(f0 + 3 * j) -= fij;
@@ -858,11 +869,6 @@ template <int FL> void PairTLSPH::eval()
       break_bonds(i, gone);
       if (FL & OUT)
         work_fracture += fracture_energy(i, s, e);
-    }
-    if (FL & OUT) {
-      mat_to9(F, defgrad[i]);
-      sym_to6(sigma, cauchy[i]);
-      hgerror[i] = hg_den > 0.0 ? hg_num / hg_den : 0.0;
     }
   }
   dt_crit = dtmin;
@@ -929,5 +935,5 @@ void PairTLSPH::read_restart_settings(FILE *fp)
 
 double PairTLSPH::memory_usage()
 {
-  return (double) nmax_out * (9 + 6 + 1) * sizeof(double);
+  return (double) (hgforce.capacity() + spacing.capacity()) * sizeof(double);
 }

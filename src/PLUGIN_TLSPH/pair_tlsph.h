@@ -37,13 +37,10 @@ class PairTLSPH : public Pair {
   void read_restart_settings(FILE *) override;
   double memory_usage() override;
 
-  // per-atom outputs, filled only while some compute asked for them (request_output)
-  void request_output() { output_requested = 1; }
-  double **defgrad;     // F since the last reference build, row-major (9)
-  double **cauchy;      // Cauchy stress xx yy zz xy xz yz (6)
-  double *hgerror;      // hourglass error: sum_j W |F_i X_ij - x_ij| / |X_ij| / sum_j W
-  // global energy tallies (kept while output is requested): plastic, viscous, hourglass
-  // work, and the fracture work: the stored energy the broken bonds took with them
+  // global energy tallies, kept every step once compute tlsph/energy asked for them:
+  // plastic, viscous, hourglass work, and the fracture work: the stored energy the broken
+  // bonds took with them
+  void request_tally() { tally_requested = 1; }
   double work_plastic, work_viscous, work_hourglass, work_fracture;
   double energy_elastic;    // stored elastic energy of this rank's particles, last step
   double stable_dt() const { return dt_crit; }    // this rank's CFL limit l0/(c + |v|)
@@ -58,14 +55,17 @@ class PairTLSPH : public Pair {
   double *tripratio;    // per particle: max_j |x_ij - X_ij| / threshold, last step
   int body_of(int i) const;    // molecule ID when bodies are molecules, else 0
   bool bodies_by_molecule;
-  bool deformation(int i, TLSPH::Mat3 &F) const;    // F of particle i now (Eq. 8)
+  // per-particle fields now, evaluated when an output asks (the step itself stores none)
+  bool deformation(int i, TLSPH::Mat3 &F) const;    // F of particle i now (Eq. 8); det F > 0
+  TLSPH::Mat3 cauchy_stress(int i, const TLSPH::Mat3 &F) const;    // Eq. 19
+  double hourglass_error(int i, const TLSPH::Mat3 &F) const;       // Eq. 16-17
   void build_partners(const std::vector<char> *only = nullptr);    // Eq. 6-7
 
  protected:
   TLSPH::Kernel kernel;
   std::vector<TLSPH::Material> mat;    // per type, 1-based
   class NeighList *list_build;         // occasional full list used to build partners
-  int output_requested, nmax_out;
+  int tally_requested;
   bool seed_hg;    // this force computation built the partners (no last hourglass force)
   std::vector<double> hgforce;    // hourglass force on local and ghost atoms, this step (3)
   double dt_crit, dt_damp;
@@ -91,7 +91,6 @@ class PairTLSPH : public Pair {
   static double damping_dt_limit(const TLSPH::Mat3 &damp, double mi);
   double reset_up, reset_length;
   int nmax_trip;
-  void grow_output();
   void report_bad(const std::vector<tagint> &, const char *);
   double support_radius(int i) const;
   std::vector<double> spacing;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
