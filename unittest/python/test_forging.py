@@ -19,8 +19,9 @@ from conftest import HOST, ROOT
 
 FORGING = ROOT / "examples" / "forging"
 sys.path.insert(0, str(FORGING))
-# percent of the stroke (every press die starts just at first contact)
-STOP = {"pipe": 4.0, "yoke": 4.0, "fourarm": 4.0, "crank": 4.0}
+# percent of the stroke (every press die starts just at first contact); the crank's billet,
+# nudged by its slow die, leaves both dies for a while before 4 % (test resolution)
+STOP = {"pipe": 4.0, "yoke": 4.0, "fourarm": 4.0, "crank": 8.0}
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +65,8 @@ def test_case_runs_the_first_percent_of_its_stroke(forging_run, name):
         assert f[-1] > 1.2 * sy * area
     if name == "fourarm":   # hot billet upset in its channel: about its yield load
         assert 0.7 * sy * area < f[-3:].mean() < 2.0 * sy * area
-    assert 0.0 < s["max_plastic_strain"] < 1.5
+    # the crank's billet, still bending elastically into the cavity, has not yielded yet
+    assert (0.0 if name == "crank" else 1e-6) <= s["max_plastic_strain"] < 1.5
     assert s["max_abs_detF_minus_1"] < 0.1
     assert 0.0 <= s["flash_fraction"] < 0.25 and 0.0 <= s["die_fill_fraction"] <= 1.0
     # stability numbers (issue 8) are in the summary and sane this early in the stroke

@@ -26,17 +26,26 @@ cylinder, the quick billet floated 1.1 mm above the lower die and was hit by the
 at full speed: KE 16.7 J against an internal energy of 7 J, the press force back to 0.6 kN,
 KE/IE up to 16.5.)
 
-Quasi-static acceleration: press speed 20 m/s, reached by a uniform acceleration over the
-first 2 mm (RAMP); no mass scaling. KE/IE is measured as in doc/forging.md (max over the
-force-stroke rows from 5 % of the stroke after first contact; summary.json
-`ke_ie_max_after_contact`). It does NOT meet the 5 % target here: the billet, resting on
-the edges of the journal grooves, is first bent into the lower cavity with little plastic
-work, and KE/IE is 7-25 % from 0.6 to 3 mm (peak 25 % at 1.3 mm), below 3 % from 3.5 to
-5.5 mm, with a second peak of 6.3 % at 5.8 mm when it strikes the lower die, then below
-1.2 %. A slow first stage (6 m/s to 6.5 mm, then 20 m/s; press_motion.lmp v1/s1/ramp2) did
-not cure it: KE/IE was still 28 % at 0.9 mm (particles at 9 m/s, faster than the die: the
-bent billet snaps, which does not scale with the press speed), and that run would have
-taken 12 minutes.
+Quasi-static acceleration (press_motion.lmp, two stages; no mass scaling): 2 m/s after a
+0.2 mm uniform acceleration, held to 1 mm of travel, then a second uniform acceleration to
+12 m/s over the next 3.5 mm, 12 m/s to the closed dies. KE/IE is measured as in
+doc/forging.md (max over the force-stroke rows from 5 % of the stroke after first contact;
+summary.json `ke_ie_max_after_contact`). Why: resting on the edges of the journal grooves,
+the billet first gives way under the upper die and travels with it into the lower cavity
+(0.3-0.9 mm), with little plastic work, until the lower die stops it; then (1-3.5 mm) it
+is bent into the cavity and part of it is carried along at the die speed. Its kinetic
+energy goes with the die speed squared in both phases, so each needs a slow die
+(measured at l0 1: KE/IE max after contact over the travel each trial covered):
+  press motion                                 travel    KE/IE max
+  20 m/s after 2 mm (the earlier choice)       10.7 mm   25 % at 1.3 mm (carried at 16 m/s)
+  6 m/s after 0.5 mm                            5.5 mm   26 % at 0.6 mm (the give-way)
+  6 m/s after 4.5 mm (2.2 m/s at 0.6 mm)        3.0 mm   7.3 % at 0.74 mm
+  10 m/s after 3 mm                             6.0 mm   27 % at 0.9 mm
+  2 m/s to 1.2 mm, then to 20 m/s over 2.8 mm   2.3 mm   7 % at 2.3 mm, rising (carried at 11 m/s)
+  2 m/s to 1.2 mm, then to 15 m/s over 2.3 mm   2.1 mm   3.6 % at 2.1 mm, rising
+  this one                                     10.7 mm   3.9 % at 0.85 mm, below 1.6 % from 1 mm
+The price is time: 32780 steps instead of 12920 (about 250 s instead of 120 s of LAMMPS
+time on 2 ranks).
 """
 import functools
 import math
@@ -56,8 +65,9 @@ RBIL, LBIL, YBIL = 7.35, 47.0, 0.0     # billet radius, length, y offset
 SLOPE, FILLET = 4.0, 1.5
 WEB_H, WEB_BLEND = 3.0, 4.0
 LAND = (34.0, 26.0)
-SPEED = 20.0                        # press speed (m/s)
-RAMP = 2.0                          # uniform acceleration to SPEED over the first RAMP mm
+SPEED = 12.0                        # press speed (m/s), from S1 + RAMP2 mm on
+V1, RAMP = 2.0, 0.2                 # slow stage: uniform acceleration to V1 over the first RAMP mm
+S1, RAMP2 = 1.0, 3.5                # then from V1 (at S1 mm) to SPEED over RAMP2 mm
 CLEAR = 0.02                        # upper die above its first contact at the start (mm)
 DIES = {"lower": "fixed", "upper": "press"}
 FILL_DIES = ["lower", "upper"]
@@ -217,7 +227,7 @@ def placement(l0):
 def vars_for(l0):
     zc, dz, travel, _ = placement(l0)
     return dict(l0=l0, RB=RBIL - 0.5 * l0, LB=int(round(LBIL / l0)) * l0, YB=YBIL,
-                ZB=zc, DZ=dz, stroke=travel, vmax=SPEED, ramp=RAMP)
+                ZB=zc, DZ=dz, stroke=travel, vmax=SPEED, ramp=RAMP, v1=V1, s1=S1, ramp2=RAMP2)
 
 
 def make_dies(outdir, l0):
