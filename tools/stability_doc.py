@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""Writes the numbers of build/stability/summary.json and bad_input.json into
-doc/stability.md, between the markers <!-- summary:begin --> and <!-- summary:end -->.
+"""Writes the numbers of build/stability/summary.json, the four forging cases'
+build/forging/CASE-quick/summary.json and bad_input.*.json into doc/stability.md, each
+between its markers (<!-- summary:begin --> ... <!-- summary:end -->, forging, badinput);
+a block whose runs are not in this build is kept as it is.
 Usage: tools/stability_doc.py [build/stability] (make stability runs it)."""
 import json
 import sys
@@ -53,11 +55,12 @@ if summary.exists():
                      f"{e['kinetic']:.4g} | {e['elastic']:.4g} | {e['plastic']:.4g} | "
                      f"{e['viscous']:.4g} | {e['hourglass']:.4g} | {fmt(e.get('fracture'), '{:.4g}')} | "
                      f"{fmt(e.get('contact'), '{:.4g}')} |")
+forg = []
 forging = [(c, ROOT / "build" / "forging" / f"{c}-quick" / "summary.json")
            for c in ("pipe", "yoke", "fourarm", "crank")]
 forging = [(c, json.loads(f.read_text())) for c, f in forging if f.exists()]
-if forging:
-    lines += ["", "Forging cases over the whole stroke (examples/forging, quick resolution; "
+if len(forging) == 4:    # all four cases, or the table is kept as it is
+    forg += ["Forging cases over the whole stroke (examples/forging, quick resolution; "
               "`stability` of build/forging/CASE-quick/summary.json; W = the dies' work, "
               "E = the billet's energy, E_c = the energy the contacts took up):", "",
               "| case | host | ranks | particles | steps | stroke | resets | NaN/Inf | lost | "
@@ -68,7 +71,7 @@ if forging:
         st = r["stability"]
         fr = (st.get("energy_terms_J") or {}).get("friction")
         bal = st["energy_balance_rel_error"] if st.get("contact_energy_J") is not None else None
-        lines.append(
+        forg.append(
             f"| {c} | {r['host']} | {r['mpi_ranks']} | {r['particles']} | {r['steps']} | "
             f"{r['stroke_pct']:.0f} % | {st['resets']} | {'YES' if st['nan_or_inf'] else 'no'} | "
             f"{st['particles_lost']} | {st['detF_nonpositive_end']} | {st['min_detF_end']:.3f} | "
@@ -77,17 +80,23 @@ if forging:
             f"{fmt(st['energy_sum_J'], '{:.1f}')} | {fmt(st.get('contact_energy_J'), '{:.1f}')} | "
             f"{fmt(fr, '{:.1f}')} | {fmt(None if bal is None else 100 * bal, '{:+.3f}')} % | "
             f"{r['wall_time_s']:.0f} |")
-bad = sorted(src.glob("bad_input.*.json"))
-for b in bad:
+badl = []
+for b in sorted(src.glob("bad_input.*.json")):
     r = json.loads(b.read_text())
-    lines.append("")
-    lines.append(f"Bad-input catalogue on host {r['host']}: {r['passed']} of {r['size']} cases pass "
+    if badl:
+        badl.append("")
+    badl.append(f"Bad-input catalogue on host {r['host']}: {r['passed']} of {r['size']} cases pass "
                  f"({r['styles']} styles; {r['number_cases']} malformed-number cases, each naming "
                  f"the style and keyword in its ERROR line; test_errors.py adds "
                  f"{r['also_in_test_errors']} more){'; failed: ' + ', '.join(r['failed']) if r['failed'] else ''}.")
+# three blocks, each from its own runs; a block whose sources are absent here is kept as it is
 text = doc.read_text()
-begin, end = "<!-- summary:begin -->", "<!-- summary:end -->"
-head, _, rest = text.partition(begin)
-_, _, tail = rest.partition(end)
-doc.write_text(head + begin + "\n" + "\n".join(lines) + "\n" + end + tail)
+for name, block in (("summary", lines), ("forging", forg), ("badinput", badl)):
+    if not block:
+        continue
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    head, _, rest = text.partition(begin)
+    _, _, tail = rest.partition(end)
+    text = head + begin + "\n" + "\n".join(block) + "\n" + end + tail
+doc.write_text(text)
 print(f"wrote {doc}")
