@@ -727,7 +727,7 @@ template <int FL> void PairTLSPH::eval()
   std::vector<tagint> bad;
   std::vector<int> gone;
   // this particle's bond separations and relative velocities, gathered once per step
-  constexpr bool PAIRWISE = FL & (VISC | HG | OUT);
+  constexpr bool PAIRWISE = FL & (VISC | HG);
   std::vector<Vec3> sep(PAIRWISE ? state->maxpartner : 0), rel(sep.size());
   bigint nbroken = 0;
   if (FL & OUT) energy_elastic = 0.0;
