@@ -12,7 +12,5 @@ using namespace LAMMPS_NS;
 
 void ComputeTLSPHHgerror::fill(int i, double *row)
 {
-  TLSPH::Mat3 F;
-  pair->deformation(i, F);
-  row[0] = pair->hourglass_error(i, F);
+  row[0] = pair->hourglass_error(i, defgrad(i));    // no 'total': since the reset
 }

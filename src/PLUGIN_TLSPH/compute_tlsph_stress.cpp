@@ -12,9 +12,7 @@ using namespace TLSPH;
 
 void ComputeTLSPHStress::fill(int i, double *row)
 {
-  Mat3 F;
-  pair->deformation(i, F);
-  const Mat3 sigma = pair->cauchy_stress(i, F);
+  const Mat3 sigma = pair->cauchy_stress(i, defgrad(i));    // no 'total': since the reset
   sym_to6(sigma, row);
   row[6] = von_mises(sigma);
   row[7] = -sigma.trace() / 3.0;
