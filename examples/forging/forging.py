@@ -161,6 +161,46 @@ def plate_cavity_faces(half_thickness, centroids):
     return np.array([half_thickness(x, y) > 0.05 for x, y in centroids[:, :2]])
 
 
+# ----------------------------------------------------------------------------- volume
+def complete_kernel(pos, h, tol=0.03):
+    """Particles whose kernel neighbourhood is complete (interior, away from free surfaces
+    and dies): the Wendland-weighted centroid of the particles within the support h lies
+    within tol h of the particle (a particle at a flat surface is about 0.3 h off)."""
+    from ovito.data import CutoffNeighborFinder, DataCollection, Particles, SimulationCell
+    lo, hi = pos.min(0) - h, pos.max(0) + h
+    cell = SimulationCell(pbc=(False, False, False))
+    m = np.zeros((3, 4))
+    m[:, :3], m[:, 3] = np.diag(hi - lo), lo
+    cell[...] = m
+    dc = DataCollection()
+    dc.objects.append(cell)
+    parts = Particles()
+    parts.create_property("Position", data=pos)
+    dc.objects.append(parts)
+    idx, delta = CutoffNeighborFinder(h, dc).find_all()
+    q = np.linalg.norm(delta, axis=1) / h
+    w = (1 - q) ** 4 * (1 + 4 * q)
+    wsum = np.bincount(idx[:, 0], weights=w, minlength=len(pos)) + 1.0    # self: W(0)
+    moment = np.stack([np.bincount(idx[:, 0], weights=w * delta[:, k], minlength=len(pos))
+                       for k in range(3)], axis=1)
+    return np.linalg.norm(moment, axis=1) / (wsum * h) < tol
+
+
+def volume_consistency(frame, l0, skr):
+    """Volume balance of a dump frame: the density ratio of compute tlsph/density
+    (column density_ratio) over the particles with a complete kernel (median, 95th
+    percentile of |ratio - 1|, count), and the particles' total volume sum V_init det F
+    over the initial volume (the lattice billets' particles have equal V_init)."""
+    pos = np.c_[frame["x"], frame["y"], frame["z"]]
+    inner = complete_kernel(pos, skr * l0)
+    r = frame["density_ratio"][inner]
+    return dict(interior_particles=int(inner.sum()),
+                density_ratio_median=round(float(np.median(r)), 4) if len(r) else None,
+                density_ratio_p95_abs_dev=(round(float(np.percentile(np.abs(r - 1), 95)), 4)
+                                           if len(r) else None),
+                volume_over_initial=round(float(np.mean(frame["detF"])), 5))
+
+
 # ----------------------------------------------------------------------------- readers
 def read_dump_frames(path):
     """All snapshots of a LAMMPS text dump: list of (step, dict column -> array)."""

@@ -265,6 +265,10 @@ def postprocess(case, out, res):
         press_speed=case.vars_for(l0)["vmax"], press_ramp_mm=case.vars_for(l0).get("ramp"),
         press_motion={k: case.vars_for(l0)[k] for k in ("vmax", "ramp", "v1", "s1", "ramp2")
                       if k in case.vars_for(l0)},
+        volume_consistency=(fg.volume_consistency(last, l0, case.PARAMS["skr"])
+                            if "density_ratio" in last else None),
+        dissipation_share=(round(float((d["viscous_J"][-1] + d["hourglass_J"][-1])
+                                       / d["work_J"][-1]), 4) if d["work_J"][-1] > 0 else None),
         kinetic_J_final=float(d["kinetic_J"][-1]), internal_J_final=float(d["internal_J"][-1]),
         finite=bool(finite),
         stability=stab,

@@ -28,7 +28,9 @@ class FixTLSPHState : public Fix {
     NBROKEN = 25,     // number of broken bonds (their partner tags follow the active ones)
     HGPREV = 26,      // total hourglass force on the particle in the last step (3), kept
                       // only for the trapezoid of the hourglass work
-    NSTATE = 29
+    PHI0 = 29,        // SPH volume fraction sum_j V_j W in the initial configuration
+                      // (compute tlsph/density divides the current one by it)
+    NSTATE = 30
   };
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {

@@ -326,6 +326,12 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   int **firstneigh = list_build->firstneigh;
   const int dim = domain->dimension;
   auto rebuild = [&](int i) { return (mask[i] & gbit) && (!only || (*only)[i]); };
+  for (int ii = 0; ii < inum; ii++) {    // the initial volume fraction, at the first build
+    const int i = ilist[ii];
+    if ((mask[i] & gbit) && st[i][Col::PHI0] <= 0.0)
+      st[i][Col::PHI0] = volume_fraction(i, firstneigh[i], numneigh[i], &st[0][Col::VOL0],
+                                         FixTLSPHState::NSTATE);
+  }
 
   // broken bonds never heal: their tags follow the active partners and are excluded
   std::vector<std::vector<tagint>> broken(nlocal);
@@ -417,6 +423,23 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   report_bad(few, "too few partners for a kernel correction (pseudo-inverse used)");
   state->built = 1;
   resolve_partners();
+}
+
+double PairTLSPH::volume_fraction(int i, const int *jlist, int jnum, const double *vol,
+                                  int stride) const
+{
+  double **x = atom->x;
+  const int gbit = state->groupbit;
+  const double vi = vol[(size_t) i * stride];
+  const double h = mat[atom->type[i]].skr * (domain->dimension == 3 ? std::cbrt(vi) : std::sqrt(vi));
+  double phi = vi * kernel.w(0.0, h);
+  for (int jj = 0; jj < jnum; jj++) {
+    const int j = jlist[jj] & NEIGHMASK;
+    if (!(atom->mask[j] & gbit)) continue;
+    const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+    phi += vol[(size_t) j * stride] * kernel.w(std::sqrt(dx * dx + dy * dy + dz * dz), h);
+  }
+  return phi;
 }
 
 // shape matrix correction over i's active bonds (Eq. 6-8): M = sum_j V_j X_ij (x) grad W,

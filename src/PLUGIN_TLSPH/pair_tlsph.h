@@ -60,6 +60,10 @@ class PairTLSPH : public Pair {
   TLSPH::Mat3 cauchy_stress(int i, const TLSPH::Mat3 &F) const;    // Eq. 19
   double hourglass_error(int i, const TLSPH::Mat3 &F) const;       // Eq. 16-17
   void build_partners(const std::vector<char> *only = nullptr);    // Eq. 6-7
+  // SPH volume fraction at i, sum_j V_j W(|x_ij|, h_i) over i and the TLSPH particles in
+  // its neighbour list, with V_j = vol[j * stride] and h_i = skr V_i^(1/dim) (so that a
+  // homogeneous compression leaves it unchanged)
+  double volume_fraction(int i, const int *jlist, int jnum, const double *vol, int stride) const;
 
  protected:
   TLSPH::Kernel kernel;

@@ -10,6 +10,7 @@
 
 #include "compute_tlsph_damage.h"
 #include "compute_tlsph_defgrad.h"
+#include "compute_tlsph_density.h"
 #include "compute_tlsph_ellipsoid.h"
 #include "compute_tlsph_energy.h"
 #include "compute_tlsph_hgerror.h"
@@ -122,6 +123,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       &create_compute<ComputeTLSPHStrain>);
   add(reg, lmp, handle, "compute", "tlsph/defgrad", "TLSPH deformation gradient and det F",
       &create_compute<ComputeTLSPHDefgrad>);
+  add(reg, lmp, handle, "compute", "tlsph/density", "TLSPH volume fraction over its initial value",
+      &create_compute<ComputeTLSPHDensity>);
   add(reg, lmp, handle, "compute", "tlsph/ellipsoid", "TLSPH grain ellipsoid for OVITO",
       &create_compute<ComputeTLSPHEllipsoid>);
   add(reg, lmp, handle, "compute", "tlsph/hgerror", "TLSPH hourglass error",

@@ -98,7 +98,8 @@ def test_every_output_is_written_and_loads_in_ovito(forging_run, name):
     assert p.count == s["particles"]
     names = set(p.keys())
     for prop in ["Position", "Velocity", "Aspherical Shape", "Orientation", "von_mises",
-                 "plastic_strain", "plastic_strain_rate", "partners", "exx", "eyz"]:
+                 "plastic_strain", "plastic_strain_rate", "partners", "exx", "eyz",
+                 "density_ratio"]:
         assert prop in names, (prop, names)
     assert any(n.lower() == "detf" for n in names)
     shape = np.asarray(p["Aspherical Shape"])
@@ -114,3 +115,16 @@ def test_every_output_is_written_and_loads_in_ovito(forging_run, name):
     # the press die has touched the billet by now
     press = fg.read_vtp(fg.last_vtp(out, case.PRESS))[2]
     assert press["Contact"].sum() > 0
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_volumes_stay_consistent_on_the_prefix(forging_run, name):
+    # the particles' volumes fill the space they occupy (compute tlsph/density): the
+    # interior density ratio within 2 % of 1 (median) and 5 % (95th percentile), and the
+    # total particle volume within 1 % of the initial one
+    case, out, s = forging_run(name)
+    vc = s["volume_consistency"]
+    assert vc["interior_particles"] > 100, vc
+    assert abs(vc["density_ratio_median"] - 1) < 0.02, vc
+    assert vc["density_ratio_p95_abs_dev"] < 0.05, vc
+    assert abs(vc["volume_over_initial"] - 1) < 0.01, vc

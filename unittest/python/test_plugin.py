@@ -5,7 +5,7 @@ import numpy as np
 from conftest import HOST, ROOT, lmp, read_dump
 
 STYLES = ["tlsph/state", "tlsph/integrate", "tlsph/stress", "tlsph/strain", "tlsph/defgrad",
-          "tlsph/ellipsoid", "tlsph/hgerror", "tlsph/energy"]
+          "tlsph/ellipsoid", "tlsph/hgerror", "tlsph/energy", "tlsph/density"]
 
 
 def test_plugin_list_shows_styles(tmp_path):

@@ -1,0 +1,107 @@
+/* ----------------------------------------------------------------------
+   TLSPH plugin: compute tlsph/density
+   Per-atom volume consistency: the SPH volume fraction of the current configuration,
+     phi_i = sum_j V_j W(|x_j - x_i|, h_i)     (j over every TLSPH particle, i included),
+   with the particles' current volumes V_j = V0_j det F_j and h_i = skr V_i^(1/dim) (so that
+   a homogeneous compression leaves it unchanged), over the same sum in the initial
+   configuration (stored when the partners were first
+   built). A method whose volumes follow the motion keeps it at 1; particles that crowd
+   together while det F does not see it (spurious compaction) read above 1, particles that
+   drift apart below 1. Near free surfaces and dies the kernel is truncated, so the ratio
+   is meaningful in the interior and where the surface was already a surface at the start.
+------------------------------------------------------------------------- */
+
+#include "compute_tlsph_density.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_tlsph_state.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair_tlsph.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using Col = FixTLSPHState::Column;
+
+ComputeTLSPHDensity::ComputeTLSPHDensity(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), pair(nullptr), state(nullptr), list(nullptr), nmax(0),
+    ratio(nullptr), volume(nullptr)
+{
+  if (narg != 3) error->all(FLERR, "Compute tlsph/density takes no arguments");
+  peratom_flag = 1;
+  size_peratom_cols = 0;
+  comm_forward = 1;
+}
+
+ComputeTLSPHDensity::~ComputeTLSPHDensity()
+{
+  memory->destroy(ratio);
+  memory->destroy(volume);
+}
+
+void ComputeTLSPHDensity::init()
+{
+  pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
+  if (!pair) error->all(FLERR, "Compute tlsph/density requires pair_style tlsph");
+  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
+}
+
+void ComputeTLSPHDensity::init_list(int /*id*/, NeighList *ptr)
+{
+  list = ptr;
+}
+
+void ComputeTLSPHDensity::compute_peratom()
+{
+  invoked_peratom = update->ntimestep;
+  state = pair->state;
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(ratio);
+    memory->destroy(volume);
+    memory->create(ratio, nmax, "tlsph/density:ratio");
+    memory->create(volume, nmax, "tlsph/density:volume");
+    vector_atom = ratio;
+  }
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) ratio[i] = 0.0;
+  if (!state || !state->built) return;
+  double **st = state->state;
+  const int *mask = atom->mask;
+  const int sbit = state->groupbit;
+  for (int i = 0; i < nlocal; i++) {
+    volume[i] = 0.0;
+    if (!(mask[i] & sbit)) continue;
+    TLSPH::Mat3 F;
+    const bool have_F = state->npartner[i] > 0 && pair->deformation(i, F);
+    volume[i] = st[i][Col::VOL0] * (have_F ? F.determinant() : 1.0);
+  }
+  comm->forward_comm(this);
+  neighbor->build_one(list);
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit) || !(mask[i] & sbit) || st[i][Col::PHI0] <= 0.0) continue;
+    const double phi = pair->volume_fraction(i, list->firstneigh[i], list->numneigh[i], volume, 1);
+    ratio[i] = phi / st[i][Col::PHI0];
+  }
+}
+
+int ComputeTLSPHDensity::pack_forward_comm(int n, int *list_, double *buf, int, int *)
+{
+  for (int k = 0; k < n; k++) buf[k] = volume[list_[k]];
+  return n;
+}
+
+void ComputeTLSPHDensity::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) volume[first + k] = buf[k];
+}
+
+double ComputeTLSPHDensity::memory_usage()
+{
+  return 2.0 * nmax * sizeof(double);
+}

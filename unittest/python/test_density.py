@@ -1,0 +1,123 @@
+"""compute tlsph/density: the SPH volume fraction over its initial value, 1 where the
+particle volumes follow the motion. Oracles: a homogeneous compression with reference
+resets (volumes and positions shrink together: 1), two bodies pushed into each other
+(each body's det F stays 1 while the overlap holds twice the volume: 2), and the same
+numbers on 1 and 2 MPI ranks."""
+import numpy as np
+import pytest
+
+from conftest import STEEL, lmp, read_dump
+
+COMPRESS = """
+fix x0 all store/state 0 x y z
+variable s equal "1 - v_rate*time"
+variable zero atom 0.0
+variable dx atom "(v_s - 1)*(f_x0[1] - 3.5)"
+variable dy atom "(v_s - 1)*(f_x0[2] - 3.5)"
+variable dz atom "(v_s - 1)*(f_x0[3] - 3.5)"
+variable vx atom "-v_rate*(f_x0[1] - 3.5)"
+variable vy atom "-v_rate*(f_x0[2] - 3.5)"
+variable vz atom "-v_rate*(f_x0[3] - 3.5)"
+fix m all move variable v_dx v_dy v_dz v_vx v_vy v_vz
+"""
+
+
+def compress(tmp_path, nranks):
+    # every particle follows x = 3.5 + s (X - 3.5): J = s^3 = 0.857 at the end, with resets
+    steps, dt, rate = 400, 1e-5, 0.05 / (400 * 1e-5)
+    script = f"""
+units si
+boundary s s s
+atom_style atomic
+atom_modify map array
+comm_modify vel yes
+neighbor 0.3 bin
+lattice sc 1.0
+region box block -1 9 -1 9 -1 9
+create_box 1 box
+region body block -0.25 7.75 -0.25 7.75 -0.25 7.75
+create_atoms 1 region body
+mass 1 7.7e-6
+pair_style tlsph
+pair_coeff 1 1 {STEEL} skr 2.01
+fix state all tlsph/state
+fix reset all tlsph/reset every 100
+variable rate equal {rate}
+{COMPRESS}
+compute rho all tlsph/density
+compute F all tlsph/defgrad total
+timestep {dt}
+dump d all custom {steps} out.dump id x y z c_rho c_F[10] f_state[24]
+dump_modify d format float %.15g
+run {steps}
+"""
+    lmp(script, tmp_path, np_ranks=nranks)
+    return read_dump(tmp_path / "out.dump")
+
+
+@pytest.mark.parametrize("nranks", [1, 2])
+def test_homogeneous_compression_keeps_the_ratio_at_one(tmp_path, nranks):
+    d = compress(tmp_path, nranks)
+    s = 1 - 0.05
+    np.testing.assert_allclose(d["c_F[10]"], s ** 3, rtol=1e-9)
+    assert d["f_state[24]"].min() == 4    # four resets carried the volumes
+    # interior: the kernel (support 2.01) is whole around particles 2 layers in
+    X = (np.c_[d["x"], d["y"], d["z"]] - 3.5) / s + 3.5
+    inner = np.all((X > 1.9) & (X < 5.1), axis=1)
+    assert inner.sum() == 64
+    r = d["c_rho"]
+    # the sum over the shrunken lattice with a fixed support differs from the initial one
+    # only by the lattice quadrature error of the kernel (measured 2e-3 here)
+    np.testing.assert_allclose(r[inner], 1.0, atol=5e-3)
+    # every particle, surface included: its own initial sum is the reference
+    np.testing.assert_allclose(r, 1.0, atol=0.03)
+    if nranks == 2:
+        ref = compress(tmp_path / "one", 1)
+        np.testing.assert_allclose(r, ref["c_rho"], rtol=1e-12)
+
+
+def test_interpenetrating_bodies_read_two(tmp_path):
+    # two blocks as separate bodies (molecules 1 and 2: never partners); the second moves
+    # rigidly half a block into the first. Each keeps
+    # det F = 1 while the overlap holds twice the particle volume
+    script = f"""
+units si
+boundary s s s
+atom_style molecular
+atom_modify map array
+comm_modify vel yes
+neighbor 0.3 bin
+lattice sc 1.0
+region box block -1 27 -1 9 -1 9
+create_box 1 box
+region a block -0.25 11.75 -0.25 7.75 -0.25 7.75
+region b block 13.75 25.75 -0.25 7.75 -0.25 7.75
+create_atoms 1 region a
+create_atoms 1 region b
+group b region b
+set group all mol 1
+set group b mol 2
+mass 1 7.7e-6
+pair_style tlsph
+pair_coeff 1 1 {STEEL} skr 2.01
+fix state all tlsph/state
+compute rho all tlsph/density
+compute F all tlsph/defgrad
+fix m b move linear -8000 -500 0
+timestep 1e-6
+dump d all custom 1000 out.dump id mol x y z c_rho c_F[10]
+dump_modify d format float %.15g
+run 1000
+"""
+    lmp(script, tmp_path)
+    d = read_dump(tmp_path / "out.dump")
+    np.testing.assert_allclose(d["c_F[10]"], 1.0, atol=1e-9)
+    x, y, z = d["x"], d["y"], d["z"]
+    # whole kernels (support 2.01) in y and z, and in x away from the overlap's ends
+    core = (y > 2.4) & (y < 5.6) & (z > 1.9) & (z < 5.1)
+    overlap = core & (x > 8.4) & (x < 9.6)
+    alone = core & (((x > 1.9) & (x < 3.6)) | ((x > 14.4) & (x < 15.6)))
+    assert overlap.sum() >= 8 and alone.sum() >= 8
+    # 1 + the second lattice's sum (offset by half a spacing) over the first's: 1.97
+    np.testing.assert_allclose(d["c_rho"][overlap], 2.0, atol=0.05)
+    np.testing.assert_allclose(d["c_rho"][alone], 1.0, atol=1e-9)
