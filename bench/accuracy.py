@@ -48,6 +48,10 @@ from plate_mode import velocity_variables  # noqa: E402
 # the paper's Table 4 values (and the plugin's defaults for what the table does not set)
 TABLE4 = dict(skr=2.01, q1=0.6, Hg=10.0, up=0.5, Ec=80.0, cfl=0.3, kernel="wendland")
 
+# the forging examples' recommended method (doc/forging.md): viscosity with the volumetric
+# switch, the elastic hourglass form at a low coefficient, reference resets at up 0.25
+RECOMMENDED = dict(vsw=1, Hg=0.5, hgform="elastic", up=0.25)
+
 STEEL = dict(rho=7.7e-6, E=210.0, nu=0.3)          # mm, ms, kg, kN, GPa
 
 
@@ -90,7 +94,11 @@ class Scene:
 
 def pair_line(p, dim3=True):
     visc = f" viscosity {p['q1']} 0" if p["q1"] > 0 else ""
+    if visc and p.get("vsw"):
+        visc += " switch"
     hg = f" hourglass {p['Hg']}" if p["Hg"] > 0 else ""
+    if hg and p.get("hgform") == "elastic":
+        hg += " elastic"
     return visc + hg
 
 
@@ -285,12 +293,14 @@ class Upset(Scene):
     answer = ("frictionless upsetting, F = (sigma_y + H ln(h0/h)) A0 h0 / h, "
               "radius 3 mm, height 12 mm, stroke 2.6 mm")
     error_label = "worst force error |F / F_exact - 1|, 0.03 < ln(h0/h) < 0.2"
-    base = dict(TABLE4, l0=0.75, speed=20.0)
+    base = dict(TABLE4, l0=0.75, speed=20.0, vsw=0, hgform="switch")
     knobs = dict(l0=[1.0, 0.75, 0.5, 0.375], skr=[1.5, 2.01, 2.5, 3.0], cfl=[0.1, 0.3, 0.6, 0.9],
                  Hg=[0.0, 10.0, 30.0], q1=[0.0, 0.6, 1.2], kernel=["wendland", "cubic", "spiky"],
                  up=[0.0, 0.3, 0.5, 1.0], Ec=[40.0, 80.0, 160.0, 320.0],
-                 speed=[5.0, 10.0, 20.0, 40.0, 80.0])
+                 speed=[5.0, 10.0, 20.0, 40.0, 80.0], vsw=[0, 1], hgform=["switch", "elastic"])
     combos = [("q1=0", dict(q1=0.0)), ("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)),
+              ("recommended", dict(RECOMMENDED)),
+              ("recommended l0=0.5", dict(RECOMMENDED, l0=0.5)),
               ("q1=0 l0=0.5", dict(q1=0.0, l0=0.5)), ("q1=0 speed=40", dict(q1=0.0, speed=40.0)),
               ("q1=0 l0=0.5 speed=40", dict(q1=0.0, l0=0.5, speed=40.0)),
               ("q1=0 l0=0.375", dict(q1=0.0, l0=0.375))]

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Run one forging case end to end: dies -> LAMMPS -> force-stroke CSV, plot, summary.
 
-  run_case.py CASE [--res quick|paper|test] [--host pypi|debian] [-np N] [--out DIR]
+  run_case.py CASE [--res quick|paper|test] [--method paper|recommended] [--host pypi|debian]
+              [-np N] [--out DIR]
               [--stop PCT] [--nframes N] [--post-only]
   run_case.py --write-doc        # regenerate the numbers table of doc/forging.md
 
@@ -38,17 +39,17 @@ def load_case(name):
     return mod
 
 
-def lammps_command(case, l0, out, host, nranks, stop, nframes):
+def lammps_command(case, l0, out, host, nranks, stop, nframes, method="paper"):
     cmd = [str(ROOT / "tools" / "lmp"), "--host", host, "-np", str(nranks),
            "-in", str(HERE / case.NAME / f"in.{case.NAME}"), "-log", str(out / "log.lammps"),
            "-var", "out", str(out), "-var", "fdir", str(HERE), "-var", "stop", str(stop),
-           "-var", "nframes", str(nframes)]
+           "-var", "nframes", str(nframes), "-var", "method", method]
     for k, v in case.vars_for(l0).items():
         cmd += ["-var", k, f"{v:.10g}" if isinstance(v, float) else str(v)]
     return cmd
 
 
-def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False):
+def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, method="paper"):
     l0 = case.RES[res]
     out.mkdir(parents=True, exist_ok=True)
     for old in list(out.glob("*.vtp")) + list(out.glob("*.dump")) + [out / "force_stroke.csv"]:
@@ -56,7 +57,7 @@ def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False):
     t0 = time.time()
     case.make_dies(out, l0)
     t_dies = time.time() - t0
-    cmd = lammps_command(case, l0, out, host, nranks, stop, nframes)
+    cmd = lammps_command(case, l0, out, host, nranks, stop, nframes, method)
     t0 = time.time()
     with subprocess.Popen(cmd, cwd=out, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, bufsize=1) as p:
@@ -71,7 +72,8 @@ def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False):
     if rc != 0:
         sys.stderr.write("".join(tail))
         raise SystemExit(f"LAMMPS failed (rc {rc}) for {case.NAME} {res}; log in {out}/log.lammps")
-    info = dict(case=case.NAME, res=res, l0=l0, host=host, mpi_ranks=nranks, stop_pct=stop,
+    info = dict(case=case.NAME, res=res, l0=l0, method=method, host=host, mpi_ranks=nranks,
+                stop_pct=stop,
                 wall_time_s=round(wall, 2), die_generation_s=round(t_dies, 2),
                 command=" ".join(shlex.quote(c) for c in cmd))
     (out / "run.json").write_text(json.dumps(info, indent=2) + "\n")
@@ -274,7 +276,8 @@ def postprocess(case, out, res):
         stability=stab,
         wall_time_s=info["wall_time_s"], loop_time_s=facts["loop_time_s"],
         die_generation_s=info["die_generation_s"],
-        host=info["host"], mpi_ranks=info["mpi_ranks"], command=info["command"],
+        method=info.get("method", "paper"), host=info["host"], mpi_ranks=info["mpi_ranks"],
+        command=info["command"],
         outputs=sorted(p.name for p in out.iterdir() if p.is_file() and not p.name.endswith(".vtp"))
         + [f"{len(list(out.glob('*.vtp')))} die maps *.STEP.vtp"],
     )
@@ -293,6 +296,8 @@ def main(argv=None):
     ap.add_argument("--nframes", type=int, default=20, help="dump frames over the whole stroke")
     ap.add_argument("--post-only", action="store_true", help="only redo plot and summary")
     ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--method", default="paper", choices=["paper", "recommended"],
+                    help="method settings (examples/forging/method.lmp)")
     ap.add_argument("--write-doc", action="store_true",
                     help="write the quick-run table of doc/forging.md from the summaries")
     a = ap.parse_args(argv)
@@ -305,7 +310,7 @@ def main(argv=None):
     case = load_case(a.case)
     out = (a.out or ROOT / "build" / "forging" / f"{a.case}-{a.res}").resolve()
     if not a.post_only:
-        run(case, a.res, a.host, a.nranks, out, a.stop, a.nframes, a.quiet)
+        run(case, a.res, a.host, a.nranks, out, a.stop, a.nframes, a.quiet, a.method)
     s = postprocess(case, out, a.res)
     keys = ["particles", "steps", "stroke_pct", "peak_force_kN", "resets", "die_fill_fraction",
             "flash_fraction", "max_plastic_strain", "max_abs_detF_minus_1",

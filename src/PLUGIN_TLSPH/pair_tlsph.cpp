@@ -97,7 +97,7 @@ void PairTLSPH::settings(int narg, char **arg)
 /* ----------------------------------------------------------------------
    pair_coeff I I rho0 R E E nu NU [skr S] [eos log|linear]
               [strength elastic | j2 sigma_y H | johnson_cook A B n C epsdot0 T0 Tmelt m]
-              [viscosity q1 q2] [hourglass Hg]
+              [viscosity q1 q2 [switch]] [hourglass Hg [elastic]]
 ------------------------------------------------------------------------- */
 
 void PairTLSPH::coeff(int narg, char **arg)
@@ -199,10 +199,18 @@ void PairTLSPH::coeff(int narg, char **arg)
       m.q2 = num(k + 2, "viscosity q2");
       if (m.q1 < 0.0 || m.q2 < 0.0) error->all(FLERR, "Pair tlsph viscosity q1 and q2 must be >= 0");
       k += 3;
+      if (k < narg && strcmp(arg[k], "switch") == 0) {
+        m.visc_switch = true;
+        k++;
+      }
     } else if (key == "hourglass") {
       m.Hg = num(k + 1, "hourglass Hg");
       if (m.Hg < 0.0) error->all(FLERR, "Pair tlsph hourglass Hg must be >= 0, got {}", m.Hg);
       k += 2;
+      if (k < narg && strcmp(arg[k], "elastic") == 0) {
+        m.hg_elastic = true;
+        k++;
+      }
     } else
       error->all(FLERR,
                  "Unknown pair_coeff tlsph keyword '{}'; expected rho0, E, nu, skr, eos, "
@@ -814,8 +822,8 @@ template <int FL> void PairTLSPH::eval()
 
     // Eq. 10-11 and 19-25: unrotated rate, deviatoric update, radial return
     Mat3 s = sym_from6(&st[i][Col::SDEV]);
+    const Mat3 L = Fd * Finv;
     if (advance) {
-      const Mat3 L = Fd * Finv;
       const Mat3 d = R.transpose() * (0.5 * (L + L.transpose())) * R;
       const double deps =
           update_deviator(m, d, dt, s, st[i][Col::EPSP], st[i][Col::EPSP_RATE], st[i][Col::TEMP]);
@@ -842,9 +850,12 @@ template <int FL> void PairTLSPH::eval()
     dtmin = std::min(dtmin, l0 / (m.c0 + vi.norm()));
 
     const double h = m.skr * l0;
+    // viscosity of this side, scaled by the switch where the type asks for it
+    const double vsw = ((FL & VISC) && m.visc_switch) ? viscosity_switch(L, m.c0, h) : 1.0;
+    const double q1 = vsw * m.q1, q2 = vsw * m.q2;
     // hourglass: elastic form (Eq. 18) until the particle flows plastically (eps_p above
-    // 1e-3, the switch MACHDYN uses), then the viscous form
-    const bool hg_plastic = st[i][Col::EPSP] > HG_PLASTIC_STRAIN;
+    // 1e-3, the switch MACHDYN uses), then the viscous form; or elastic throughout
+    const bool hg_plastic = !m.hg_elastic && st[i][Col::EPSP] > HG_PLASTIC_STRAIN;
     const double hgc = 0.25 * m.Hg * vol0 * (hg_plastic ? m.rho0 * m.c0 : m.E);
     Mat3 damp = Mat3::Zero();    // sum_j c_ij e_ij (x) e_ij of the velocity-damping forces
     Vec3 fi = Vec3::Zero();
@@ -861,7 +872,7 @@ template <int FL> void PairTLSPH::eval()
           const double mj = rmass ? rmass[j] : mass[type[j]];
           double rate = 0.0;
           const Vec3 fv = viscosity_force(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0,
-                                          m.q1, m.q2, damp_dt ? &rate : nullptr);
+                                          q1, q2, damp_dt ? &rate : nullptr);
           fij += fv;
           if ((FL & OUT) && advance) work_viscous += dt * fv.dot(dv);
           if (damp_dt) damp += rate * dx * dx.transpose();

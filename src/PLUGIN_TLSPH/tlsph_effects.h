@@ -35,6 +35,17 @@ inline Vec3 viscosity_force(const Vec3 &dx, const Vec3 &dv, double r2, double dw
   return (half * (-q1 * c + q2 * eta_r * r) * eta_r) * dx;
 }
 
+// Viscosity switch: the volumetric share of particle i's rate of deformation D = sym(L),
+// |tr D| / (|tr D| + |dev D| + 1e-4 c/h). Near 1 in a compression front or shock, near 0 in
+// isochoric (plastic) flow, where the viscosity of Eq. 13 would only act as a shear
+// viscosity of order q1 rho c h and take its share of the press work. Objective: D is.
+inline double viscosity_switch(const Mat3 &L, double c, double h)
+{
+  const Mat3 D = 0.5 * (L + L.transpose());
+  const double tr = std::abs(D.trace());
+  return tr / (tr + deviator(D).norm() + 1.0e-4 * c / h);
+}
+
 // Hourglass control, Eq. 16-18, this side's half: error of the ideal separation F_i X_ij
 // projected on the current bond, restoring force along the bond of magnitude
 // Hg/4 E V_i V_j W |(F_i X_ij - x_ij) . e| / |X_ij|^2 (r2 = |x_ij|^2). coeff_vvw_l is

@@ -31,8 +31,11 @@ struct Material {
   // material separation: a bond breaks when either particle's plastic strain exceeds
   // fail_plastic or the bond's stretch |x_ij|/|X_ij| - 1 exceeds fail_stretch (0 = off)
   double fail_plastic = 0.0, fail_stretch = 0.0;
-  // effects (Eq. 13-14 and 16-18)
+  // effects (Eq. 13-14 and 16-18); visc_switch scales the viscosity by the volumetric share
+  // of the rate of deformation (viscosity_switch), hg_elastic keeps the elastic hourglass
+  // form (Eq. 18) in plastic flow instead of switching to the viscous one
   double q1 = 0.0, q2 = 0.0, Hg = 0.0;
+  bool visc_switch = false, hg_elastic = false;
   // derived
   double G = 0.0, K = 0.0, c0 = 0.0;
   bool set = false;

@@ -93,3 +93,29 @@ TEST(Hourglass, ViscousDampingRateIsTheSlopeOfTheForceAlongTheBond)
   EXPECT_NEAR(rate * r2, slope, 1e-6 * std::fabs(slope));
   EXPECT_GT(rate, 0.0);
 }
+
+// The viscosity switch: 0 for isochoric flow and rigid rotation, |tr D| / (|tr D| + |dev D|)
+// for a uniaxial compression (0.5505), the same in any rotated frame (D is objective), and
+// 1 - O(1e-4) for a pure expansion or compression
+TEST(Viscosity, SwitchSeparatesVolumetricFromIsochoricFlow)
+{
+  using TLSPH::Mat3;
+  const double c = 6000.0, h = 2.0, eps = 1.0e-4 * c / h;
+  const double rate = 1.0e3 * eps;    // rates well above the floor
+  Mat3 shear = Mat3::Zero();
+  shear(0, 1) = rate;    // simple shear: isochoric, rotating
+  EXPECT_EQ(TLSPH::viscosity_switch(shear, c, h), 0.0);
+  Mat3 spin = Mat3::Zero();
+  spin(0, 1) = rate;
+  spin(1, 0) = -rate;
+  EXPECT_EQ(TLSPH::viscosity_switch(spin, c, h), 0.0);
+  const Mat3 upset = Eigen::Vector3d(0.5 * rate, 0.5 * rate, -rate).asDiagonal();    // isochoric
+  EXPECT_NEAR(TLSPH::viscosity_switch(upset, c, h), 0.0, 1e-15);
+  const Mat3 front = Eigen::Vector3d(-rate, 0.0, 0.0).asDiagonal();    // uniaxial strain
+  const double expect = rate / (rate + rate * std::sqrt(2.0 / 3.0) + eps);
+  EXPECT_NEAR(TLSPH::viscosity_switch(front, c, h), expect, 1e-14);
+  const Mat3 Q = Eigen::AngleAxisd(0.7, Vec3(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+  EXPECT_NEAR(TLSPH::viscosity_switch(Q * front * Q.transpose(), c, h), expect, 1e-12);
+  const Mat3 bulk = -rate * Mat3::Identity();
+  EXPECT_NEAR(TLSPH::viscosity_switch(bulk, c, h), 1.0, 1.0e-3);
+}

@@ -21,7 +21,7 @@ L0 = 0.75
 SIGMA_Y, H = 0.5, 0.002
 
 
-def upset(tmp_path, radius, height, mu, stroke, steps, speed=20.0):
+def upset(tmp_path, radius, height, mu, stroke, steps, speed=20.0, method=""):
     tmp_path.mkdir(parents=True, exist_ok=True)
     stlgen.write_binary(tmp_path / "plane.stl", stlgen.plane(half=20.0, n=4))
     script = f"""
@@ -38,7 +38,7 @@ create_atoms 1 region cyl
 displace_atoms all move 0 0 {L0 / 2} units box
 mass 1 {7.7e-6 * L0 ** 3}
 pair_style tlsph
-pair_coeff 1 1 {STEEL} skr 2.01 strength j2 {SIGMA_Y} {H}
+pair_coeff 1 1 {STEEL} skr 2.01 strength j2 {SIGMA_Y} {H} {method}
 fix state all tlsph/state
 fix low all tlsph/die plane.stl stiffness 80 damping 0.5 friction {mu}
 fix top all tlsph/die plane.stl translate 0 0 {height} stiffness 80 damping 0.5 friction {mu} &
@@ -85,6 +85,22 @@ def test_frictionless_upsetting_force(tmp_path):
     assert np.abs(ratio - 1).max() < 0.05, ratio
     # nearly quasi-static: both dies carry the same force (elastic waves ring at the start)
     assert np.abs(F[flow] - res["F_low"][flow]).max() < 0.03 * F[flow].max()
+
+
+def test_viscosity_switch_removes_the_viscous_overstress_of_plastic_flow(tmp_path):
+    # the paper's q1 0.6 acts as a shear viscosity in the isochoric plastic flow and puts
+    # the force above the exact one (8.0 %); with the volumetric switch the force is as
+    # close as without viscosity (3.8 %, the surface-layer error of the test above)
+    def worst(method, sub):
+        res = upset(tmp_path / sub, radius=3.0, height=12.0, mu=0.0, stroke=2.6, steps=3500,
+                    method=method)
+        h, F, A0, h0 = res["h"], res["F"], res["A0"], res["h0"]
+        flow = (np.log(h0 / h) > 0.03) & (np.log(h0 / h) < 0.2)
+        return np.abs(F[flow] / (flow_stress(h0, h[flow]) * A0 * h0 / h[flow]) - 1).max()
+    plain = worst("viscosity 0.6 0.0", "plain")
+    switched = worst("viscosity 0.6 0.0 switch", "switched")
+    assert plain > 0.07, plain
+    assert switched < 0.05 and switched < 0.6 * plain, (switched, plain)
 
 
 def test_friction_raises_force_as_slab_estimate_and_barrels(tmp_path):
