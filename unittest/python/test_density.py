@@ -6,7 +6,7 @@ numbers on 1 and 2 MPI ranks."""
 import numpy as np
 import pytest
 
-from conftest import STEEL, lmp, read_dump
+from conftest import STEEL, header, lmp, read_dump
 
 COMPRESS = """
 fix x0 all store/state 0 x y z
@@ -25,22 +25,7 @@ fix m all move variable v_dx v_dy v_dz v_vx v_vy v_vz
 def compress(tmp_path, nranks):
     # every particle follows x = 3.5 + s (X - 3.5): J = s^3 = 0.857 at the end, with resets
     steps, dt, rate = 400, 1e-5, 0.05 / (400 * 1e-5)
-    script = f"""
-units si
-boundary s s s
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-neighbor 0.3 bin
-lattice sc 1.0
-region box block -1 9 -1 9 -1 9
-create_box 1 box
-region body block -0.25 7.75 -0.25 7.75 -0.25 7.75
-create_atoms 1 region body
-mass 1 7.7e-6
-pair_style tlsph
-pair_coeff 1 1 {STEEL} skr 2.01
-fix state all tlsph/state
+    script = header(box="-1 9 -1 9 -1 9", region="-0.25 7.75 -0.25 7.75 -0.25 7.75") + f"""
 fix reset all tlsph/reset every 100
 variable rate equal {rate}
 {COMPRESS}
