@@ -50,7 +50,7 @@ TABLE4 = dict(skr=2.01, q1=0.6, Hg=10.0, up=0.5, Ec=80.0, cfl=0.3, kernel="wendl
 
 # the forging examples' recommended method (doc/forging.md): viscosity with the volumetric
 # switch, the elastic hourglass form at a low coefficient, reference resets at up 0.25
-RECOMMENDED = dict(vsw=1, Hg=0.5, hgform="elastic", up=0.25)
+RECOMMENDED = dict(vsw=1, Hg=1.0, hgform="elastic", up=0.25)
 
 STEEL = dict(rho=7.7e-6, E=210.0, nu=0.3)          # mm, ms, kg, kN, GPa
 
