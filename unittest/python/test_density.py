@@ -62,13 +62,14 @@ def test_homogeneous_compression_keeps_the_ratio_at_one(tmp_path, nranks):
 
 
 def test_interpenetrating_bodies_read_two(tmp_path):
-    # two blocks as separate bodies (molecules 1 and 2: never partners); the second moves
-    # rigidly half a block into the first. Each keeps
+    # two blocks 3 apart when the partners are built (beyond the support 2.01: never
+    # partners, and no reset rebuilds them); the second moves rigidly half a block into the
+    # first. Each keeps
     # det F = 1 while the overlap holds twice the particle volume
     script = f"""
 units si
 boundary s s s
-atom_style molecular
+atom_style atomic
 atom_modify map array
 comm_modify vel yes
 neighbor 0.3 bin
@@ -80,8 +81,6 @@ region b block 13.75 25.75 -0.25 7.75 -0.25 7.75
 create_atoms 1 region a
 create_atoms 1 region b
 group b region b
-set group all mol 1
-set group b mol 2
 mass 1 7.7e-6
 pair_style tlsph
 pair_coeff 1 1 {STEEL} skr 2.01
@@ -90,7 +89,7 @@ compute rho all tlsph/density
 compute F all tlsph/defgrad
 fix m b move linear -8000 -500 0
 timestep 1e-6
-dump d all custom 1000 out.dump id mol x y z c_rho c_F[10]
+dump d all custom 1000 out.dump id x y z c_rho c_F[10]
 dump_modify d format float %.15g
 run 1000
 """
