@@ -269,6 +269,8 @@ def postprocess(case, out, res):
                       if k in case.vars_for(l0)},
         volume_consistency=(fg.volume_consistency(last, l0, case.PARAMS["skr"])
                             if "density_ratio" in last else None),
+        shape=(case.shape_check(last, l0, done.get("stroke", float(d["stroke_mm"][-1])))
+               if hasattr(case, "shape_check") else None),
         dissipation_share=(round(float((d["viscous_J"][-1] + d["hourglass_J"][-1])
                                        / d["work_J"][-1]), 4) if d["work_J"][-1] > 0 else None),
         kinetic_J_final=float(d["kinetic_J"][-1]), internal_J_final=float(d["internal_J"][-1]),

@@ -89,6 +89,28 @@ def flash_fraction(pos, l0):
     return 1.0 - float(fg.inside(cavity, pos).mean())
 
 
+def shape_check(frame, l0, stroke_done):
+    """Cup height against volume conservation. The particles' volume (sum V_init det F)
+    fills the container below the punch face (the bottom, its thickness the face's height),
+    the ring beside the nose fillet and then the annulus between punch and container: that
+    gives the wall height a volume-conserving billet reaches. Measured: the wall top, the
+    median over 36 sectors of the highest particle centre in each, plus l0/2."""
+    vol = l0 ** 3 * float(np.sum(frame["detF"]))
+    t = vars_for(l0)["HB"] + 2 * GAP - stroke_done      # punch face above the container bottom
+    y = np.linspace(0.0, RNOSE, 201)
+    r_nose = RP - RNOSE + np.sqrt(np.maximum(RNOSE ** 2 - (RNOSE - y) ** 2, 0.0))
+    v_nose = np.trapezoid(np.pi * (RC ** 2 - r_nose ** 2), y)
+    h_volume = t + RNOSE + (vol - np.pi * RC ** 2 * t - v_nose) / (np.pi * (RC ** 2 - RP ** 2))
+    x, yy, z = frame["x"], frame["y"], frame["z"]
+    wall = np.hypot(x, yy) > RP
+    sector = ((np.arctan2(yy, x)[wall] + np.pi) / (2 * np.pi) * 36).astype(int) % 36
+    tops = [z[wall][sector == k].max() for k in range(36) if np.any(sector == k)]
+    h_top = float(np.median(tops)) + 0.5 * l0
+    return dict(bottom_thickness_mm=round(t, 3), cup_height_mm=round(h_top, 3),
+                cup_height_from_volume_mm=round(float(h_volume), 3),
+                cup_height_error=round(h_top / float(h_volume) - 1.0, 4))
+
+
 def cavity_faces(die, centroids):
     """Faces of a die's map that belong to the cavity (for the fill fraction)."""
     return np.ones(len(centroids), bool)
