@@ -319,7 +319,11 @@ class Upset(Scene):
         "tlsph/integrate keeps it below that limit), not by the CFL factor: 0.6 and 0.9 give "
         "the same step, force and cost (0.9 was unstable before that limit). Resets (up) are "
         "not needed to 22 % height reduction; "
-        "where they happen (up 0.3) they raise the force error.")
+        "where they happen (up 0.3) they raise the force error. The viscosity switch (vsw=1) "
+        "keeps q1 but removes its overstress in this isochoric flow (the error of q1 0); the "
+        "elastic hourglass form (hgform=elastic) at Hg 10 resists the flow and raises the "
+        "force; the recommended forging settings (switch, Hg 1 elastic, up 0.25) sit between "
+        "(doc/credibility.md).")
 
     def script(self, code, p, rundir):
         stlgen.write_binary(rundir / "plane.stl", stlgen.plane(half=20.0, n=4))
