@@ -48,9 +48,9 @@ from plate_mode import velocity_variables  # noqa: E402
 # the paper's Table 4 values (and the plugin's defaults for what the table does not set)
 TABLE4 = dict(skr=2.01, q1=0.6, Hg=10.0, up=0.5, Ec=80.0, cfl=0.3, kernel="wendland")
 
-# the forging examples' recommended method (doc/forging.md): viscosity with the volumetric
-# switch, the elastic hourglass form at a low coefficient, reference resets at up 0.25
-RECOMMENDED = dict(vsw=1, Hg=1.0, hgform="elastic", up=0.25)
+# the forging examples' low-dissipation method, lowdiss (doc/credibility.md): viscosity with
+# the volumetric switch, the elastic hourglass form at a low coefficient, resets at up 0.25
+LOWDISS = dict(vsw=1, Hg=1.0, hgform="elastic", up=0.25)
 
 STEEL = dict(rho=7.7e-6, E=210.0, nu=0.3)          # mm, ms, kg, kN, GPa
 
@@ -299,8 +299,8 @@ class Upset(Scene):
                  up=[0.0, 0.3, 0.5, 1.0], Ec=[40.0, 80.0, 160.0, 320.0],
                  speed=[5.0, 10.0, 20.0, 40.0, 80.0], vsw=[0, 1], hgform=["switch", "elastic"])
     combos = [("q1=0", dict(q1=0.0)), ("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)),
-              ("recommended", dict(RECOMMENDED)),
-              ("recommended l0=0.5", dict(RECOMMENDED, l0=0.5)),
+              ("lowdiss", dict(LOWDISS)),
+              ("lowdiss l0=0.5", dict(LOWDISS, l0=0.5)),
               ("q1=0 l0=0.5", dict(q1=0.0, l0=0.5)), ("q1=0 speed=40", dict(q1=0.0, speed=40.0)),
               ("q1=0 l0=0.5 speed=40", dict(q1=0.0, l0=0.5, speed=40.0)),
               ("q1=0 l0=0.375", dict(q1=0.0, l0=0.375))]
@@ -322,7 +322,7 @@ class Upset(Scene):
         "where they happen (up 0.3) they raise the force error. The viscosity switch (vsw=1) "
         "keeps q1 but removes its overstress in this isochoric flow (the error of q1 0); the "
         "elastic hourglass form (hgform=elastic) at Hg 10 resists the flow and raises the "
-        "force; the recommended forging settings (switch, Hg 1 elastic, up 0.25) sit between "
+        "force; the forging examples' lowdiss settings (switch, Hg 1 elastic, up 0.25) sit between "
         "(doc/credibility.md).")
 
     def script(self, code, p, rundir):
