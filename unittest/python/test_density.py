@@ -64,8 +64,7 @@ def test_homogeneous_compression_keeps_the_ratio_at_one(tmp_path, nranks):
 def test_interpenetrating_bodies_read_two(tmp_path):
     # two blocks 3 apart when the partners are built (beyond the support 2.01: never
     # partners, and no reset rebuilds them); the second moves rigidly half a block into the
-    # first. Each keeps
-    # det F = 1 while the overlap holds twice the particle volume
+    # first. Each keeps det F = 1 while the overlap holds twice the particle volume
     script = f"""
 units si
 boundary s s s
