@@ -4,10 +4,9 @@
      phi_i = sum_j V_j W(|x_j - x_i|, h_i)     (j over every TLSPH particle, i included),
    with the particles' current volumes V_j = V0_j det F_j and h_i = skr V_i^(1/dim) (so that
    a homogeneous compression leaves it unchanged), over the same sum in the initial
-   configuration (stored when the partners were first
-   built). A method whose volumes follow the motion keeps it at 1; particles that crowd
-   together while det F does not see it (spurious compaction) read above 1, particles that
-   drift apart below 1. Near free surfaces and dies the kernel is truncated, so the ratio
+   configuration (stored when the partners were first built). A method whose volumes
+   follow the motion keeps it at 1; particles that crowd together while det F does not see
+   it (spurious compaction) read above 1, particles that drift apart below 1. Near free surfaces and dies the kernel is truncated, so the ratio
    is meaningful in the interior and where the surface was already a surface at the start.
 ------------------------------------------------------------------------- */
 

@@ -6,7 +6,7 @@ numbers on 1 and 2 MPI ranks."""
 import numpy as np
 import pytest
 
-from conftest import STEEL, header, lmp, read_dump
+from conftest import header, lmp, read_dump
 
 COMPRESS = """
 fix x0 all store/state 0 x y z
@@ -65,25 +65,10 @@ def test_interpenetrating_bodies_read_two(tmp_path):
     # two blocks 3 apart when the partners are built (beyond the support 2.01: never
     # partners, and no reset rebuilds them); the second moves rigidly half a block into the
     # first. Each keeps det F = 1 while the overlap holds twice the particle volume
-    script = f"""
-units si
-boundary s s s
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-neighbor 0.3 bin
-lattice sc 1.0
-region box block -1 27 -1 9 -1 9
-create_box 1 box
-region a block -0.25 11.75 -0.25 7.75 -0.25 7.75
+    script = header(box="-1 27 -1 9 -1 9", region="-0.25 11.75 -0.25 7.75 -0.25 7.75") + """
 region b block 13.75 25.75 -0.25 7.75 -0.25 7.75
-create_atoms 1 region a
 create_atoms 1 region b
 group b region b
-mass 1 7.7e-6
-pair_style tlsph
-pair_coeff 1 1 {STEEL} skr 2.01
-fix state all tlsph/state
 compute rho all tlsph/density
 compute F all tlsph/defgrad
 fix m b move linear -8000 -500 0
