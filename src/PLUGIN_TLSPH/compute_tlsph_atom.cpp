@@ -46,8 +46,7 @@ ComputeTLSPHAtom::~ComputeTLSPHAtom()
 
 void ComputeTLSPHAtom::init()
 {
-  pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
-  if (!pair) error->all(FLERR, "Compute {} requires pair_style tlsph", style);
+  pair = PairTLSPH::find(lmp, fmt::format("Compute {}", style).c_str());
 }
 
 void ComputeTLSPHAtom::compute_peratom()

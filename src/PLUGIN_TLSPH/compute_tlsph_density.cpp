@@ -44,8 +44,7 @@ ComputeTLSPHDensity::~ComputeTLSPHDensity()
 
 void ComputeTLSPHDensity::init()
 {
-  pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
-  if (!pair) error->all(FLERR, "Compute tlsph/density requires pair_style tlsph");
+  pair = PairTLSPH::find(lmp, "Compute tlsph/density");
   neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
 }
 

@@ -22,7 +22,7 @@ void ComputeTLSPHEllipsoid::fill(int i, double *row)
 {
   const Mat3 F = defgrad(i);
   const double vol = state->state[i][FixTLSPHState::VOL0];
-  const double l0 = domain->dimension == 3 ? std::cbrt(vol) : std::sqrt(vol);
+  const double l0 = spacing(vol, domain->dimension);
   Vec3 stretch;
   Eigen::Quaterniond q;
   if (!stretch_ellipsoid(F, stretch, q)) return;

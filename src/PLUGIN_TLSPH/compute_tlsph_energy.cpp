@@ -12,6 +12,7 @@
 
 #include "atom.h"
 #include "error.h"
+#include "fix_tlsph_state.h"
 #include "force.h"
 #include "memory.h"
 #include "pair_tlsph.h"
@@ -38,8 +39,7 @@ ComputeTLSPHEnergy::~ComputeTLSPHEnergy()
 
 void ComputeTLSPHEnergy::init()
 {
-  pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
-  if (!pair) error->all(FLERR, "Compute tlsph/energy requires pair_style tlsph");
+  pair = PairTLSPH::find(lmp, "Compute tlsph/energy");
   pair->request_tally();
 }
 
@@ -48,8 +48,8 @@ void ComputeTLSPHEnergy::compute_vector()
   invoked_vector = update->ntimestep;
   double **v = atom->v;
   const double *rmass = atom->rmass, *mass = atom->mass;
-  double loc[6] = {0.0, pair->energy_elastic, pair->work_plastic, pair->work_viscous,
-                   pair->work_hourglass, pair->work_fracture};
+  const FixTLSPHState::Tally &t = pair->state->tally;
+  double loc[6] = {0.0, t.elastic, t.plastic, t.viscous, t.hourglass, t.fracture};
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     const double m = rmass ? rmass[i] : mass[atom->type[i]];

@@ -30,6 +30,7 @@
 #include "fix_tlsph_state.h"
 #include "tlsph_args.h"
 #include "tlsph_contact.h"
+#include "tlsph_kernel.h"
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
@@ -350,7 +351,7 @@ double FixTLSPHDie::contact_radius(int i) const
   if (vol <= 0.0)
     error->one(FLERR, "Fix tlsph/die: atom {} has no reference volume yet; give radius",
                atom->tag[i]);
-  return Hp * 0.5 * std::cbrt(vol);
+  return Hp * 0.5 * TLSPH::spacing(vol, domain->dimension);
 }
 
 // contact distances of this step's particles; (re)select this rank's triangles when its

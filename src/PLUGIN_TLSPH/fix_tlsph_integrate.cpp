@@ -84,8 +84,7 @@ int FixTLSPHIntegrate::setmask()
 
 void FixTLSPHIntegrate::init()
 {
-  pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
-  if (cfl > 0.0 && !pair) error->all(FLERR, "Fix tlsph/integrate cfl requires pair_style tlsph");
+  pair = PairTLSPH::find(lmp, cfl > 0.0 ? "Fix tlsph/integrate cfl" : nullptr);
   if (cfl > 0.0) pair->request_damping_dt();
   if (cfl == 0.0 && pair && pair->has_damping() && comm->me == 0 &&
       !modify->get_fix_by_style("^tlsph/reset$").empty())

@@ -74,8 +74,7 @@ int FixTLSPHReset::setmask()
 
 void FixTLSPHReset::init()
 {
-  pair = dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
-  if (!pair) error->all(FLERR, "Fix tlsph/reset requires pair_style tlsph");
+  pair = PairTLSPH::find(lmp, "Fix tlsph/reset");
   auto fixes = modify->get_fix_by_style("^tlsph/state$");
   if (fixes.size() != 1) error->all(FLERR, "Fix tlsph/reset requires fix tlsph/state");
   state = dynamic_cast<FixTLSPHState *>(fixes[0]);
@@ -84,7 +83,7 @@ void FixTLSPHReset::init()
   pair->set_reset_trigger(up, length);
   // bodies: molecule IDs when the atom style has them, else the whole TLSPH group
   int maxbody = 0;
-  if (pair->bodies_by_molecule)
+  if (pair->molecule_bodies())
     for (int i = 0; i < atom->nlocal; i++) maxbody = std::max(maxbody, pair->body_of(i));
   MPI_Allreduce(&maxbody, &nbody, 1, MPI_INT, MPI_MAX, world);
   nbody += 1;
@@ -97,7 +96,7 @@ void FixTLSPHReset::post_force(int /*vflag*/)
   const bool measured = up > 0.0 || length > 0.0;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || !(atom->mask[i] & state->groupbit)) continue;
-    if (forced || (measured && pair->tripratio[i] > 1.0)) trip[scope_all ? 0 : pair->body_of(i)] = 1;
+    if (forced || (measured && pair->trip_ratio(i) > 1.0)) trip[scope_all ? 0 : pair->body_of(i)] = 1;
   }
   MPI_Allreduce(trip.data(), tripall.data(), nbody, MPI_INT, MPI_MAX, world);
   for (int b = 0; b < nbody; b++)

@@ -19,6 +19,7 @@
 
 #include "tlsph_args.h"
 #include "tlsph_contact.h"
+#include "tlsph_kernel.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -135,7 +136,7 @@ void FixTLSPHSelfContact::update_radii()
     }
     double vol = state->state[i][FixTLSPHState::VOL0];
     if (vol <= 0.0) vol = state->state[i][FixTLSPHState::VOLINIT];
-    rad[i] = vol > 0.0 ? Hp * 0.5 * std::cbrt(vol) : 0.0;
+    rad[i] = vol > 0.0 ? Hp * 0.5 * TLSPH::spacing(vol, domain->dimension) : 0.0;
   }
   comm->forward_comm(this);
 }

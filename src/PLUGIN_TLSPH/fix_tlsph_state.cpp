@@ -4,7 +4,7 @@
    the reference configuration, the stress and plastic history, and the reference
    partner lists with their constant (between resets) bond data in double precision.
    All of it moves with its atom across MPI ranks and is stored in restart files, with
-   the pair's energy tallies (plastic, viscous, hourglass work) of compute tlsph/energy.
+   the energy tallies the pair adds into (plastic, viscous, hourglass, fracture work).
 ------------------------------------------------------------------------- */
 
 #include "fix_tlsph_state.h"
@@ -16,7 +16,6 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
-#include "pair_tlsph.h"
 #include "tlsph_args.h"
 #include "utils.h"
 
@@ -30,15 +29,9 @@ static constexpr int NGLOBAL = 8;            // global record: count, version, c
                                              // work (plastic, viscous, hourglass, fracture)
 static constexpr int NWORK = NGLOBAL - 4;
 
-static PairTLSPH *tlsph_pair(Force *force)
-{
-  return dynamic_cast<PairTLSPH *>(force->pair_match("^tlsph$", 0));
-}
-
 FixTLSPHState::FixTLSPHState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), state(nullptr), npartner(nullptr), partner(nullptr), bond(nullptr),
-    jlocal(nullptr), maxpartner(1), built(0), volume_given(0.0), nmax(0), work_read(0),
-    work{}
+    jlocal(nullptr), maxpartner(1), built(0), volume_given(0.0), nmax(0)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -87,20 +80,6 @@ void FixTLSPHState::init()
 {
   if (modify->get_fix_by_style("^tlsph/state$").size() > 1)
     error->all(FLERR, "Only one fix tlsph/state may be defined");
-  if (work_read) restore_work();
-}
-
-// the work tallies read from a restart file continue in the pair, all on rank 0
-void FixTLSPHState::restore_work()
-{
-  PairTLSPH *pair = tlsph_pair(force);
-  if (!pair) return;
-  const bool root = comm->me == 0;
-  pair->work_plastic = root ? work[0] : 0.0;
-  pair->work_viscous = root ? work[1] : 0.0;
-  pair->work_hourglass = root ? work[2] : 0.0;
-  pair->work_fracture = root ? work[3] : 0.0;
-  work_read = 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -220,13 +199,10 @@ int FixTLSPHState::unpack_exchange(int nlocal, double *buf)
 void FixTLSPHState::write_restart(FILE *fp)
 {
   double loc[NWORK] = {0.0, 0.0, 0.0, 0.0}, all[NWORK];
-  PairTLSPH *pair = tlsph_pair(force);
-  if (pair) {
-    loc[0] = pair->work_plastic;
-    loc[1] = pair->work_viscous;
-    loc[2] = pair->work_hourglass;
-    loc[3] = pair->work_fracture;
-  }
+  loc[0] = tally.plastic;
+  loc[1] = tally.viscous;
+  loc[2] = tally.hourglass;
+  loc[3] = tally.fracture;
   MPI_Allreduce(loc, all, NWORK, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0) {
     double list[NGLOBAL] = {NGLOBAL - 1.0, (double) RESTART_VERSION, (double) maxpartner,
@@ -248,8 +224,11 @@ void FixTLSPHState::restart(char *buf)
                version, RESTART_VERSION);
   set_maxpartner(static_cast<int>(list[2]));
   built = static_cast<int>(list[3]);
-  for (int k = 0; k < NWORK; k++) work[k] = list[4 + k];
-  work_read = 1;
+  const bool root = comm->me == 0;    // the totals continue on rank 0
+  tally.plastic = root ? list[4] : 0.0;
+  tally.viscous = root ? list[5] : 0.0;
+  tally.hourglass = root ? list[6] : 0.0;
+  tally.fracture = root ? list[7] : 0.0;
 }
 
 int FixTLSPHState::pack_restart(int i, double *buf)

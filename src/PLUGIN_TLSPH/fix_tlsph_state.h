@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    TLSPH plugin: per-atom TLSPH state (reference configuration, stress history,
    reference partners with their constant bond data). Migrates and restarts with atoms;
-   its restart record also carries the pair's energy tallies.
+   its restart record also carries the energy tallies it keeps for the pair.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_TLSPH_STATE_H
@@ -76,11 +76,17 @@ class FixTLSPHState : public Fix {
   int built;           // 1 once partners and bond data are current (build or restart)
   double volume_given; // reference volume from the volume keyword, 0 if from mass/rho0
 
+  // this rank's energy tallies: pair tlsph adds into them every step once compute
+  // tlsph/energy asked for them; the works continue across restarts (their totals on rank 0)
+  struct Tally {
+    double plastic = 0.0, viscous = 0.0, hourglass = 0.0;    // work of each sink
+    double fracture = 0.0;    // stored energy the broken bonds took with them
+    double elastic = 0.0;     // stored elastic energy of this rank's particles, last step
+  };
+  Tally tally;
+
  private:
   int nmax;
-  int work_read;      // 1 while work holds tallies from a restart file not yet restored
-  double work[4];     // plastic, viscous, hourglass, fracture work from the restart file
-  void restore_work();
   int pack_atom(int, double *);
   int unpack_atom(int, const double *);
   void update_maxexchange();

@@ -48,10 +48,9 @@ static inline double elastic_energy(const Material &m, const Mat3 &s, double J, 
 }
 
 PairTLSPH::PairTLSPH(LAMMPS *lmp) :
-    Pair(lmp), work_plastic(0.0),
-    work_viscous(0.0), work_hourglass(0.0), work_fracture(0.0), energy_elastic(0.0), state(nullptr),
+    Pair(lmp), state(nullptr),
     tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), tally_requested(0),
-    dt_crit(0.0), dt_damp(1.0e300), damping_requested(false), nbad_all(0), maxwarn(10), reset_up(0.0),
+    dt_crit(0.0), dt_damp(1.0e300), damping_requested(false), maxwarn(10), reset_up(0.0),
     reset_length(0.0), nmax_trip(0), spacing_stale(true)
 {
   single_enable = 0;
@@ -61,6 +60,13 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
   comm_forward = 1;    // plastic strain of ghosts, for the failure criterion
   comm_reverse = 3;    // hourglass force on ghosts, for the hourglass work
   cut_factor = 1.5;
+}
+
+PairTLSPH *PairTLSPH::find(LAMMPS *lmp, const char *required_by)
+{
+  auto *pair = dynamic_cast<PairTLSPH *>(lmp->force->pair_match("^tlsph$", 0));
+  if (!pair && required_by) lmp->error->all(FLERR, "{} requires pair_style tlsph", required_by);
+  return pair;
 }
 
 PairTLSPH::~PairTLSPH()
@@ -296,8 +302,7 @@ double PairTLSPH::support_radius(int i) const
   const int t = atom->type[i];
   double vol = state->state[i][Col::VOL0];
   if (vol <= 0.0) vol = (atom->rmass_flag ? atom->rmass[i] : atom->mass[t]) / mat[t].rho0;
-  const double l0 = (domain->dimension == 3) ? std::cbrt(vol) : std::sqrt(vol);
-  return mat[t].skr * l0;
+  return mat[t].skr * spacing(vol, domain->dimension);
 }
 
 /* ----------------------------------------------------------------------
@@ -368,7 +373,7 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     int n = 0;
     M.setZero();
     for_partners(i, scale, [&](int j, const Vec3 &dX, double r, double h) {
-      M += (st[j][Col::VOL0] * kernel.dw(r, h) / r) * dX * dX.transpose();
+      M += shape_vector(st[j][Col::VOL0], kernel.dw(r, h), dX, r) * dX.transpose();
       n++;
     });
     if (dim == 2) M(2, 2) = 1.0;
@@ -439,7 +444,7 @@ double PairTLSPH::volume_fraction(int i, const int *jlist, int jnum, const doubl
   double **x = atom->x;
   const int gbit = state->groupbit;
   const double vi = vol[(size_t) i * stride];
-  const double h = mat[atom->type[i]].skr * (domain->dimension == 3 ? std::cbrt(vi) : std::sqrt(vi));
+  const double h = mat[atom->type[i]].skr * spacing(vi, domain->dimension);
   double phi = vi * kernel.w(0.0, h);
   for (int jj = 0; jj < jnum; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
@@ -461,7 +466,7 @@ bool PairTLSPH::correct_gradients(int i)
   for (int p = 0; p < n; p++) {
     const double *b = bd + p * NBOND;
     const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
-    M += (b[BCol::B_V] * b[BCol::B_DW] / dX.norm()) * dX * dX.transpose();
+    M += shape_vector(b[BCol::B_V], b[BCol::B_DW], dX, dX.norm()) * dX.transpose();
   }
   if (dim == 2) M(2, 2) = 1.0;
   const bool ok = well_shaped(M, n, dim);
@@ -470,7 +475,7 @@ bool PairTLSPH::correct_gradients(int i)
   for (int p = 0; p < n; p++) {
     double *b = bd + p * NBOND;
     const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
-    const Vec3 g = MinvT * ((b[BCol::B_V] * b[BCol::B_DW] / dX.norm()) * dX);
+    const Vec3 g = MinvT * shape_vector(b[BCol::B_V], b[BCol::B_DW], dX, dX.norm());
     for (int k = 0; k < 3; k++) b[BCol::B_G + k] = g[k];
   }
   return ok;
@@ -529,7 +534,6 @@ void PairTLSPH::report_bad(const std::vector<tagint> &ids, const char *what)
   int n = ids.size(), nall;
   MPI_Allreduce(&n, &nall, 1, MPI_INT, MPI_SUM, world);
   if (nall == 0) return;
-  nbad_all += nall;
   const int nsend = std::min(n, maxwarn);
   std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
   MPI_Gather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
@@ -592,12 +596,8 @@ void PairTLSPH::compute(int eflag, int vflag)
 void PairTLSPH::refresh_spacing()
 {
   const int nlocal = atom->nlocal;
-  const bool d3 = domain->dimension == 3;
-  spacing.resize(nlocal);
-  for (int i = 0; i < nlocal; i++) {
-    const double vol = state->state[i][Col::VOL0];
-    spacing[i] = d3 ? std::cbrt(vol) : std::sqrt(vol);
-  }
+  l0_local.resize(nlocal);
+  for (int i = 0; i < nlocal; i++) l0_local[i] = spacing(state->state[i][Col::VOL0], domain->dimension);
   spacing_stale = false;
 }
 
@@ -637,7 +637,7 @@ void PairTLSPH::tally_hourglass_work(bool advance)
     double *prev = &st[i][Col::HGPREV];
     const double *now = &hgforce[3 * i];
     if (advance)
-      for (int k = 0; k < 3; k++) work_hourglass -= 0.5 * dt * (prev[k] + now[k]) * v[i][k];
+      for (int k = 0; k < 3; k++) state->tally.hourglass -= 0.5 * dt * (prev[k] + now[k]) * v[i][k];
     if (advance || seed_hg)
       for (int k = 0; k < 3; k++) prev[k] = now[k];
   }
@@ -719,7 +719,7 @@ Mat3 PairTLSPH::cauchy_stress(int i, const Mat3 &F) const
   if (!(J > 0.0) || !polar_decomposition(F, R, U)) return Mat3::Zero();
   const double *st = state->state[i];
   const double p = eos_pressure(mat[atom->type[i]], J * st[Col::VOL0] / st[Col::VOLINIT]);
-  return R * (sym_from6(&st[Col::SDEV]) - p * Mat3::Identity()) * R.transpose();
+  return TLSPH::cauchy_stress(R, sym_from6(&st[Col::SDEV]), p);
 }
 
 // hourglass error of particle i (Eq. 16-17, this side): the mean of |F X_ij - x_ij| / |X_ij|
@@ -761,7 +761,7 @@ template <int FL> void PairTLSPH::eval()
   constexpr bool PAIRWISE = FL & (VISC | HG);
   std::vector<Vec3> sep(PAIRWISE ? state->maxpartner : 0), rel(sep.size());
   bigint nbroken = 0;
-  if (FL & OUT) energy_elastic = 0.0;
+  if (FL & OUT) state->tally.elastic = 0.0;
   if ((FL & OUT) && (FL & HG)) hgforce.assign(3 * (nlocal + atom->nghost), 0.0);
 
   for (int i = 0; i < nlocal; i++) {
@@ -801,7 +801,7 @@ template <int FL> void PairTLSPH::eval()
         }
       }
     }
-    const double l0 = spacing[i];
+    const double l0 = l0_local[i];
     if (FL & TRIP) {
       const double hsup = m.skr * l0;
       tripratio[i] = std::sqrt(trip2) / (reset_length > 0.0 ? reset_length : reset_up * hsup);
@@ -833,15 +833,15 @@ template <int FL> void PairTLSPH::eval()
       if (deps > 0.0) {
         const double wp = std::sqrt(1.5 * s.squaredNorm()) * deps;    // per current volume
         if (m.heat_beta > 0.0) st[i][Col::TEMP] += m.heat_beta * wp * J * vol0 / (mi * m.heat_cp);
-        if (FL & OUT) work_plastic += wp * J * vol0;
+        if (FL & OUT) state->tally.plastic += wp * J * vol0;
       }
     }
-    const Mat3 sigma = R * (s - p_eos * Mat3::Identity()) * R.transpose();    // Eq. 19
+    const Mat3 sigma = TLSPH::cauchy_stress(R, s, p_eos);    // Eq. 19
     const Mat3 A = (vol0 * J) * sigma * Finv.transpose();                       // V_i P_i
     double e = 0.0;    // stored elastic energy of i, when an output or tally needs it
     if ((FL & OUT) || eflag_either) {
       e = elastic_energy(m, s, J, vol0, st[i][Col::VOLINIT]);
-      if (FL & OUT) energy_elastic += e;
+      if (FL & OUT) state->tally.elastic += e;
       if (eflag_global) eng_vdwl += e;
       if (eflag_atom) eatom[i] += e;
     }
@@ -874,7 +874,7 @@ template <int FL> void PairTLSPH::eval()
           const Vec3 fv = viscosity_force(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0,
                                           q1, q2, damp_dt ? &rate : nullptr);
           fij += fv;
-          if ((FL & OUT) && advance) work_viscous += dt * fv.dot(dv);
+          if ((FL & OUT) && advance) state->tally.viscous += dt * fv.dot(dv);
           if (damp_dt) damp += rate * dx * dx.transpose();
         }
         if (FL & HG) {
@@ -902,7 +902,7 @@ template <int FL> void PairTLSPH::eval()
       nbroken += gone.size();
       break_bonds(i, gone);
       if (FL & OUT)
-        work_fracture += fracture_energy(i, s, e);
+        state->tally.fracture += fracture_energy(i, s, e);
     }
   }
   dt_crit = dtmin;
@@ -969,5 +969,5 @@ void PairTLSPH::read_restart_settings(FILE *fp)
 
 double PairTLSPH::memory_usage()
 {
-  return (double) (hgforce.capacity() + spacing.capacity()) * sizeof(double);
+  return (double) (hgforce.capacity() + l0_local.capacity()) * sizeof(double);
 }

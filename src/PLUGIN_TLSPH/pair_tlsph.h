@@ -25,6 +25,9 @@ class PairTLSPH : public Pair {
  public:
   PairTLSPH(class LAMMPS *);
   ~PairTLSPH() override;
+  // the pair tlsph of this LAMMPS instance, or nullptr; with a style name, an error naming
+  // that style instead of nullptr (how the other TLSPH styles reach the pair)
+  static PairTLSPH *find(class LAMMPS *, const char *required_by = nullptr);
   void compute(int, int) override;
   void settings(int, char **) override;
   void coeff(int, char **) override;
@@ -37,24 +40,20 @@ class PairTLSPH : public Pair {
   void read_restart_settings(FILE *) override;
   double memory_usage() override;
 
-  // global energy tallies, kept every step once compute tlsph/energy asked for them:
-  // plastic, viscous, hourglass work, and the fracture work: the stored energy the broken
-  // bonds took with them
+  // energy tallies (FixTLSPHState::Tally), kept every step once compute tlsph/energy asks
   void request_tally() { tally_requested = 1; }
-  double work_plastic, work_viscous, work_hourglass, work_fracture;
-  double energy_elastic;    // stored elastic energy of this rank's particles, last step
   double stable_dt() const { return dt_crit; }    // this rank's CFL limit l0/(c + |v|)
   double damping_dt() const { return dt_damp; }   // this rank's limit of the damping forces
   void request_damping_dt() { damping_requested = true; }    // measured only when asked
   bool has_damping() const;    // some type has viscosity or hourglass control
-  bigint nbad_total() const { return nbad_all; }
   FixTLSPHState *state;
 
   // reference resets (driven by fix tlsph/reset)
   void set_reset_trigger(double up, double length);    // 0 0: no trigger measurement
-  double *tripratio;    // per particle: max_j |x_ij - X_ij| / threshold, last step
+  // per particle: max_j |x_ij - X_ij| / threshold, last step
+  double trip_ratio(int i) const { return tripratio[i]; }
   int body_of(int i) const;    // molecule ID when bodies are molecules, else 0
-  bool bodies_by_molecule;
+  bool molecule_bodies() const { return bodies_by_molecule; }
   // per-particle fields now, evaluated when an output asks (the step itself stores none)
   bool deformation(int i, TLSPH::Mat3 &F) const;    // F of particle i now (Eq. 8); det F > 0
   TLSPH::Mat3 cauchy_stress(int i, const TLSPH::Mat3 &F) const;    // Eq. 19
@@ -66,6 +65,8 @@ class PairTLSPH : public Pair {
   double volume_fraction(int i, const int *jlist, int jnum, const double *vol, int stride) const;
 
  protected:
+  double *tripratio;
+  bool bodies_by_molecule;
   TLSPH::Kernel kernel;
   std::vector<TLSPH::Material> mat;    // per type, 1-based
   class NeighList *list_build;         // occasional full list used to build partners
@@ -74,7 +75,6 @@ class PairTLSPH : public Pair {
   std::vector<double> hgforce;    // hourglass force on local and ghost atoms, this step (3)
   double dt_crit, dt_damp;
   bool damping_requested;    // a CFL-adaptive integrator uses damping_dt (reset at init)
-  bigint nbad_all;
   int maxwarn;
   double cut_factor;                  // ghost cutoff / support radius
   std::vector<double> hmax_type;      // largest support radius per type
@@ -97,7 +97,7 @@ class PairTLSPH : public Pair {
   int nmax_trip;
   void report_bad(const std::vector<tagint> &, const char *);
   double support_radius(int i) const;
-  std::vector<double> spacing;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
+  std::vector<double> l0_local;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
   bool spacing_stale;
   void refresh_spacing();
 };

@@ -1,23 +1,14 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   TLSPH plugin: the few API differences between supported LAMMPS hosts.
-   TLSPH_HOST_VERSION_INT is set by cmake/TLSPHHost.cmake from the host's headers.
+   TLSPH plugin: what the plugin was built against, checked against the host at load time
+   (tlsph_plugin.cpp): the MPI library here, the host version TLSPH_HOST_VERSION_INT from
+   cmake/TLSPHHost.cmake.
 ------------------------------------------------------------------------- */
 #ifndef TLSPH_COMPAT_H
 #define TLSPH_COMPAT_H
 
-#include "domain.h"
+#include <mpi.h>    // defines OPEN_MPI or MPICH_VERSION
 
 namespace TLSPH {
-
-// Domain::minimum_image() takes the caller's file and line first since 22 Jul 2025
-inline void minimum_image(LAMMPS_NS::Domain *domain, double *delta)
-{
-#if TLSPH_HOST_VERSION_INT >= 20250722
-  domain->minimum_image(__FILE__, __LINE__, delta);
-#else
-  domain->minimum_image(delta);
-#endif
-}
 
 // the MPI library the plugin was compiled for; compared with the host's at load time
 #if defined(OPEN_MPI)

@@ -18,6 +18,7 @@
 #ifndef TLSPH_KERNEL_H
 #define TLSPH_KERNEL_H
 
+#include <cmath>
 #include <cstring>
 #include <initializer_list>
 
@@ -33,6 +34,19 @@ constexpr double NORM[3][2] = {
     {40.0 / (7.0 * PI), 8.0 / PI},               // cubic: sigma 2^dim, g = f(2q)
     {10.0 / PI, 15.0 / PI}};                     // spiky: g = (1-q)^3
 }    // namespace kernel_detail
+
+// particle spacing l0 = V^(1/dim) of a particle of volume V (an area in 2d)
+inline double spacing(double vol, int dim)
+{
+  return dim == 3 ? std::cbrt(vol) : std::sqrt(vol);
+}
+
+// one partner's vector of the shape matrix (Eq. 7), V_j W'(|X_ij|) / |X_ij| X_ij = V_j grad W:
+// M = sum_j s_j (x) X_ij and the corrected gradient g_ij = M^-T s_j (Eq. 8)
+template <class V> inline V shape_vector(double vj, double dw, const V &dX, double r)
+{
+  return (vj * dw / r) * dX;
+}
 
 // h is the SUPPORT radius: W(r) = 0 for r >= h.  dim is 2 or 3.
 struct Kernel {

@@ -48,6 +48,13 @@ struct Material {
   }
 };
 
+// Cauchy stress (Eq. 19) from the unrotated deviator s, the pressure p and the rotation R
+// of F = R U
+inline Mat3 cauchy_stress(const Mat3 &R, const Mat3 &s, double p)
+{
+  return R * (s - p * Mat3::Identity()) * R.transpose();
+}
+
 // pressure (compression positive) from the volume ratio to the initial configuration
 inline double eos_pressure(const Material &m, double J)
 {

@@ -43,7 +43,6 @@ class TriangleIndex {
   };
   void build(std::vector<Triangle> tris);
   const std::vector<Triangle> &triangles() const { return tri; }
-  bool empty() const { return tri.empty(); }
 
   template <class Visit> void query(const Vec3 &p, double r, Visit &&visit) const
   {
