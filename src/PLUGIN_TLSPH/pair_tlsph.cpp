@@ -31,6 +31,8 @@
 #include <cmath>
 #include <cstring>
 #include <mpi.h>
+#include <string>
+#include <type_traits>
 
 using namespace LAMMPS_NS;
 using namespace TLSPH;
@@ -926,10 +928,51 @@ double PairTLSPH::damping_dt_limit(const Mat3 &damp, double mi)
 
 /* ---------------------------------------------------------------------- */
 
+/* ----------------------------------------------------------------------
+   restart: a magic number and the layout version, the kernel and cut factor, then the
+   coefficient names once (Material::each_coefficient) and per type their values. Read
+   by name, never by memory layout: a coefficient a newer plugin added takes its default,
+   one this plugin does not know stops the run with its name.
+------------------------------------------------------------------------- */
+
+static constexpr int RESTART_MAGIC = 0x544c5348;    // "TLSH"
+static constexpr int RESTART_VERSION = 2;
+
+template <class T> static double to_double(const T &x)
+{
+  if constexpr (std::is_enum_v<T>)
+    return static_cast<double>(static_cast<int>(x));
+  else
+    return static_cast<double>(x);
+}
+
+template <class T> static void from_double(T &x, double v)
+{
+  if constexpr (std::is_enum_v<T>)
+    x = static_cast<T>(static_cast<int>(v));
+  else if constexpr (std::is_same_v<T, bool>)
+    x = v != 0.0;
+  else
+    x = v;
+}
+
 void PairTLSPH::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
-  for (int i = 1; i <= atom->ntypes; i++) fwrite(&mat[i], sizeof(Material), 1, fp);
+  std::string names;    // NUL-separated
+  int nc = 0;
+  Material().each_coefficient([&](const char *name, auto &) {
+    names += std::string(name) + '\0';
+    nc++;
+  });
+  const int len = names.size();
+  fwrite(&nc, sizeof(int), 1, fp);
+  fwrite(&len, sizeof(int), 1, fp);
+  fwrite(names.data(), 1, len, fp);
+  std::vector<double> val;
+  for (int i = 1; i <= atom->ntypes; i++)
+    mat[i].each_coefficient([&](const char *, auto &x) { val.push_back(to_double(x)); });
+  fwrite(val.data(), sizeof(double), val.size(), fp);
 }
 
 void PairTLSPH::read_restart(FILE *fp)
@@ -939,32 +982,67 @@ void PairTLSPH::read_restart(FILE *fp)
   const int n = atom->ntypes;
   memory->create(setflag, n + 1, n + 1, "pair:setflag");
   memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  int head[2] = {0, 0};    // coefficient count, length of their names
+  if (comm->me == 0) utils::sfread(FLERR, head, sizeof(int), 2, fp, nullptr, error);
+  MPI_Bcast(head, 2, MPI_INT, 0, world);
+  std::string names(head[1], '\0');
+  std::vector<double> val((size_t) n * head[0]);
+  if (comm->me == 0) {
+    utils::sfread(FLERR, names.data(), 1, head[1], fp, nullptr, error);
+    utils::sfread(FLERR, val.data(), sizeof(double), val.size(), fp, nullptr, error);
+  }
+  MPI_Bcast(names.data(), head[1], MPI_CHAR, 0, world);
+  MPI_Bcast(val.data(), val.size(), MPI_DOUBLE, 0, world);
+  std::vector<std::string> in_file;
+  for (size_t p = 0; p < names.size(); p = names.find('\0', p) + 1)
+    in_file.emplace_back(names.c_str() + p);
+  if ((int) in_file.size() != head[0])
+    error->all(FLERR, "Pair tlsph: the restart file's coefficient list is damaged");
+  std::vector<char> known(head[0], 0);
+  Material().each_coefficient([&](const char *name, auto &) {
+    for (int c = 0; c < head[0]; c++) known[c] |= in_file[c] == name;
+  });
+  for (int c = 0; c < head[0]; c++)
+    if (!known[c])
+      error->all(FLERR,
+                 "Pair tlsph: the restart file holds coefficient '{}', which this plugin does "
+                 "not know (written by a newer plugin); rerun from the input",
+                 in_file[c]);
   mat.assign(n + 1, Material());
-  if (comm->me == 0)
-    for (int i = 1; i <= n; i++)
-      utils::sfread(FLERR, &mat[i], sizeof(Material), 1, fp, nullptr, error);
-  MPI_Bcast(&mat[1], n * sizeof(Material), MPI_CHAR, 0, world);
+  for (int i = 1; i <= n; i++) {
+    mat[i].each_coefficient([&](const char *name, auto &x) {
+      for (int c = 0; c < head[0]; c++)
+        if (in_file[c] == name) from_double(x, val[(size_t) (i - 1) * head[0] + c]);
+    });
+    if (mat[i].set) mat[i].derive();
+  }
   for (int i = 0; i <= n; i++)
     for (int j = 0; j <= n; j++) setflag[i][j] = (i > 0 && j > 0 && mat[i].set && mat[j].set);
 }
 
 void PairTLSPH::write_restart_settings(FILE *fp)
 {
-  int kind = static_cast<int>(kernel.kind);
-  fwrite(&kind, sizeof(int), 1, fp);
+  const int head[3] = {RESTART_MAGIC, RESTART_VERSION, static_cast<int>(kernel.kind)};
+  fwrite(head, sizeof(int), 3, fp);
   fwrite(&cut_factor, sizeof(double), 1, fp);
 }
 
 void PairTLSPH::read_restart_settings(FILE *fp)
 {
-  int kind = 0;
+  int head[3] = {0, 0, 0};
   if (comm->me == 0) {
-    utils::sfread(FLERR, &kind, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &cut_factor, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, head, sizeof(int), 3, fp, nullptr, error);
+    if (head[0] == RESTART_MAGIC && head[1] == RESTART_VERSION)
+      utils::sfread(FLERR, &cut_factor, sizeof(double), 1, fp, nullptr, error);
   }
-  MPI_Bcast(&kind, 1, MPI_INT, 0, world);
+  MPI_Bcast(head, 3, MPI_INT, 0, world);
+  if (head[0] != RESTART_MAGIC || head[1] != RESTART_VERSION)
+    error->all(FLERR,
+               "Pair tlsph: the restart file's pair section has layout version {}, this plugin "
+               "reads version {}; rerun from the input with this plugin version",
+               head[0] == RESTART_MAGIC ? head[1] : 1, RESTART_VERSION);
   MPI_Bcast(&cut_factor, 1, MPI_DOUBLE, 0, world);
-  kernel.kind = static_cast<KernelKind>(kind);
+  kernel.kind = static_cast<KernelKind>(head[2]);
 }
 
 double PairTLSPH::memory_usage()

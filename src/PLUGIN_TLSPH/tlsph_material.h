@@ -40,6 +40,20 @@ struct Material {
   double G = 0.0, K = 0.0, c0 = 0.0;
   bool set = false;
 
+  // every coefficient with its name, the one list the restart file is written and read
+  // by (by name: a file from a plugin with fewer coefficients reads with the defaults)
+  template <class Visit> void each_coefficient(Visit &&v)
+  {
+    v("rho0", rho0), v("E", E), v("nu", nu), v("skr", skr), v("eos", eos);
+    v("strength", strength), v("sigma_y", sigma_y), v("H", H);
+    v("jc_A", jc_A), v("jc_B", jc_B), v("jc_n", jc_n), v("jc_C", jc_C);
+    v("jc_epsdot0", jc_epsdot0), v("jc_T0", jc_T0), v("jc_Tmelt", jc_Tmelt), v("jc_m", jc_m);
+    v("T_init", T_init), v("heat_beta", heat_beta), v("heat_cp", heat_cp), v("T_given", T_given);
+    v("fail_plastic", fail_plastic), v("fail_stretch", fail_stretch);
+    v("q1", q1), v("q2", q2), v("visc_switch", visc_switch), v("Hg", Hg), v("hg_elastic", hg_elastic);
+    v("set", set);
+  }
+
   void derive()
   {
     G = E / (2.0 * (1.0 + nu));                        // Eq. 20

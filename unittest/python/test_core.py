@@ -192,3 +192,22 @@ write_dump all custom final2.dump id x y z vx vy vz f_state[6] f_state[12] modif
     for c in ["x", "y", "z", "vx", "vy", "vz", "f_state[6]", "f_state[12]"]:
         scale = max(np.abs(a[c]).max(), 1e-30)
         assert np.abs(a[c] - b[c]).max() <= 1e-12 * scale, c
+
+def test_restart_pair_section_is_read_by_name_and_version(tmp_path):
+    """The pair's restart section starts with a magic number and its layout version and
+    names every coefficient: a file without them (an older layout) and a file naming a
+    coefficient this plugin does not know are refused with the reason, not misread."""
+    lmp(MPI_SCRIPT + "run 10\nwrite_restart mid.restart\n", tmp_path)
+    data = (tmp_path / "mid.restart").read_bytes()
+    magic = (0x544C5348).to_bytes(4, "little")
+    assert data.count(magic) == 1 and data.count(b"hg_elastic\0") == 1
+    cases = {"old.restart": (data.replace(magic, bytes(4)), "layout version 1"),
+             "new.restart": (data.replace(b"hg_elastic\0", b"hg_futures\0"),
+                             "coefficient 'hg_futures'")}
+    for name, (content, says) in cases.items():
+        (tmp_path / name).write_bytes(content)
+        r = lmp(f"read_restart ../{name}\n", tmp_path / name.split(".")[0], check=False)
+        assert r.rc != 0, r.out[-2000:]
+        assert any("Pair tlsph" in e and says in e for e in r.errors()), r.out[-2000:]
+    # (that an untouched file reads every coefficient back is the restart test above)
+
