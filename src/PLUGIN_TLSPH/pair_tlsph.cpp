@@ -53,13 +53,13 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     Pair(lmp), state(nullptr),
     tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), tally_requested(0),
     dt_crit(0.0), dt_damp(1.0e300), damping_requested(false), maxwarn(10), reset_up(0.0),
-    reset_length(0.0), nmax_trip(0), spacing_stale(true)
+    reset_length(0.0), nmax_trip(0), spacing_stale(true), consistency_on(false)
 {
   single_enable = 0;
   restartinfo = 1;
   manybody_flag = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
-  comm_forward = 1;    // plastic strain of ghosts, for the failure criterion
+  comm_forward = 2;    // plastic strain of ghosts (failure), or their consistency factors
   comm_reverse = 3;    // hourglass force on ghosts, for the hourglass work
   cut_factor = 1.5;
 }
@@ -191,6 +191,11 @@ void PairTLSPH::coeff(int narg, char **arg)
         error->all(FLERR, "Pair tlsph heating beta must be in [0, 1], got {}", m.heat_beta);
       if (m.heat_cp <= 0.0) error->all(FLERR, "Pair tlsph heating cp must be > 0, got {}", m.heat_cp);
       k += 3;
+    } else if (key == "consistency") {
+      m.consistency = num(k + 1, "consistency kc");
+      if (m.consistency < 0.0)
+        error->all(FLERR, "Pair tlsph consistency kc must be >= 0, got {}", m.consistency);
+      k += 2;
     } else if (key == "failure") {
       if (k + 2 >= narg) error->all(FLERR, "Pair tlsph failure needs a kind and a value");
       const std::string kind = arg[k + 1];
@@ -222,7 +227,7 @@ void PairTLSPH::coeff(int narg, char **arg)
     } else
       error->all(FLERR,
                  "Unknown pair_coeff tlsph keyword '{}'; expected rho0, E, nu, skr, eos, "
-                 "strength, temperature, heating, failure, viscosity or hourglass",
+                 "strength, temperature, heating, failure, viscosity, hourglass or consistency",
                  key);
   }
   if (!have_rho || !have_E || !have_nu)
@@ -263,7 +268,11 @@ void PairTLSPH::init_style()
         error->all(FLERR, "Pair tlsph: type {} has no mass; set it with the mass command", t);
   kernel.dim = domain->dimension;
   bodies_by_molecule = atom->molecule_flag;    // separate molecules never become partners
-  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
+  // partners are found in a full list built when they are (occasional), or in the list
+  // the volume consistency needs every step, which then serves both
+  consistency_on = false;
+  for (int t = 1; t <= atom->ntypes; t++) consistency_on = consistency_on || mat[t].consistency > 0.0;
+  neighbor->add_request(this, NeighConst::REQ_FULL | (consistency_on ? 0 : NeighConst::REQ_OCCASIONAL));
 
   // largest support radius per type, from the atoms present (volume given or mass/rho0)
   const int nt = atom->ntypes;
@@ -276,9 +285,9 @@ void PairTLSPH::init_style()
   hmax_type = hall;
 }
 
-void PairTLSPH::init_list(int /*id*/, NeighList *ptr)
+void PairTLSPH::init_list(int, NeighList *ptr)
 {
-  list_build = ptr;
+  list_build = list = ptr;
 }
 
 double PairTLSPH::init_one(int i, int j)
@@ -334,7 +343,7 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     }
   }
   state->forward_volume();
-  neighbor->build_one(list_build);
+  if (!consistency_on) neighbor->build_one(list_build);    // else current since the last reneighboring
 
   const int inum = list_build->inum;
   int *ilist = list_build->ilist, *numneigh = list_build->numneigh;
@@ -591,6 +600,7 @@ void PairTLSPH::compute(int eflag, int vflag)
   // the step's loops are instantiated for exactly the effects the scene enables
   static constexpr auto table = eval_table(std::make_index_sequence<32>{});
   (this->*table[fl])();
+  if (consistency_on) consistency_forces();
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
@@ -603,14 +613,84 @@ void PairTLSPH::refresh_spacing()
   spacing_stale = false;
 }
 
-int PairTLSPH::pack_forward_comm(int n, int *list, double *buf, int, int *)
+// Volume consistency (pair_coeff consistency kc): particle i stores
+// E_i = 1/2 kc K V_i max(phi_i / phi0_i - 1, 0)^2, with phi_i = sum_j V_j W(|x_ij|, h_i) the SPH
+// volume fraction over all TLSPH neighbours (partners or not; compute tlsph/density) and
+// phi0_i its initial value. A neighbourhood packed denser than its particles' volumes allow
+// (the crowding that det F does not see) pushes its particles apart; a homogeneous
+// deformation, reference resets and plastic flow leave phi / phi0 at 1 and feel nothing.
+// The force is the exact gradient: on i from each neighbour j,
+// (P_i V_j W'(r, h_i) + P_j V_i W'(r, h_j)) (x_j - x_i) / r with P = kc K V max(ratio - 1, 0)
+// / phi0, so it is central and conserves energy and both momenta. Volumes are the reference
+// ones V0 (J stays near 1 between resets); the energy counts as stored elastic energy.
+void PairTLSPH::consistency_forces()
 {
-  for (int k = 0; k < n; k++) buf[k] = state->state[list[k]][Col::EPSP];
+  double **x = atom->x, **f = atom->f, **st = state->state;
+  const int nall = atom->nlocal + atom->nghost, gbit = state->groupbit, *mask = atom->mask;
+  state->forward_volume();    // V0 of the ghosts
+  cfac.assign(2 * (size_t) atom->nmax, 0.0);    // per atom: P, support radius
+  const int inum = list->inum, *ilist = list->ilist, *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  double energy = 0.0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const Material &m = mat[atom->type[i]];
+    if (!(mask[i] & gbit) || m.consistency <= 0.0 || st[i][Col::PHI0] <= 0.0) continue;
+    const double phi0 = st[i][Col::PHI0], vi = st[i][Col::VOL0];
+    const double excess = std::max(
+        volume_fraction(i, firstneigh[i], numneigh[i], &st[0][Col::VOL0], FixTLSPHState::NSTATE) /
+                phi0 - 1.0, 0.0);
+    const double k = m.consistency * m.K * vi;
+    cfac[2 * i] = k * excess / phi0;
+    cfac[2 * i + 1] = support_radius(i);
+    energy += 0.5 * k * excess * excess;
+    if (eflag_atom) eatom[i] += 0.5 * k * excess * excess;
+  }
+  comm_mode = CONSISTENCY;
+  comm->forward_comm(this);
+  comm_mode = PLASTIC_STRAIN;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (!(mask[i] & gbit)) continue;
+    const double pi = cfac[2 * i], hi = cfac[2 * i + 1], vi = st[i][Col::VOL0];
+    Vec3 fi = Vec3::Zero();
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = firstneigh[i][jj] & NEIGHMASK;
+      if (j >= nall || !(mask[j] & gbit)) continue;
+      const double pj = cfac[2 * j], hj = cfac[2 * j + 1];
+      if (pi == 0.0 && pj == 0.0) continue;
+      const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+      const double r = dx.norm();
+      double c = 0.0;
+      if (pi > 0.0 && r < hi) c += pi * st[j][Col::VOL0] * kernel.dw(r, hi);
+      if (pj > 0.0 && r < hj) c += pj * vi * kernel.dw(r, hj);
+      fi += (c / r) * dx;
+    }
+    for (int d = 0; d < 3; d++) f[i][d] += fi[d];
+  }
+  if (tally_requested) state->tally.elastic += energy;
+  if (eflag_global) eng_vdwl += energy;
+}
+
+int PairTLSPH::pack_forward_comm(int n, int *ids, double *buf, int, int *)
+{
+  if (comm_mode == CONSISTENCY) {
+    for (int k = 0; k < n; k++) {
+      buf[2 * k] = cfac[2 * ids[k]];
+      buf[2 * k + 1] = cfac[2 * ids[k] + 1];
+    }
+    return 2 * n;
+  }
+  for (int k = 0; k < n; k++) buf[k] = state->state[ids[k]][Col::EPSP];
   return n;
 }
 
 void PairTLSPH::unpack_forward_comm(int n, int first, double *buf)
 {
+  if (comm_mode == CONSISTENCY) {
+    for (int k = 0; k < 2 * n; k++) cfac[2 * (size_t) first + k] = buf[k];
+    return;
+  }
   for (int k = 0; k < n; k++) state->state[first + k][Col::EPSP] = buf[k];
 }
 

@@ -100,6 +100,10 @@ class PairTLSPH : public Pair {
   std::vector<double> l0_local;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
   bool spacing_stale;
   void refresh_spacing();
+  bool consistency_on;          // some type has the volume-consistency penalty
+  std::vector<double> cfac;     // per local and ghost atom: consistency factor P, support radius
+  enum { PLASTIC_STRAIN, CONSISTENCY } comm_mode = PLASTIC_STRAIN;    // what forward comm sends
+  void consistency_forces();
 };
 
 }    // namespace LAMMPS_NS

@@ -36,6 +36,9 @@ struct Material {
   // form (Eq. 18) in plastic flow instead of switching to the viscous one
   double q1 = 0.0, q2 = 0.0, Hg = 0.0;
   bool visc_switch = false, hg_elastic = false;
+  // volume consistency: stiffness over K of the penalty on the SPH volume fraction's excess
+  // over its initial value (PairTLSPH::consistency_forces; 0 = off)
+  double consistency = 0.0;
   // derived
   double G = 0.0, K = 0.0, c0 = 0.0;
   bool set = false;
@@ -51,6 +54,7 @@ struct Material {
     v("T_init", T_init), v("heat_beta", heat_beta), v("heat_cp", heat_cp), v("T_given", T_given);
     v("fail_plastic", fail_plastic), v("fail_stretch", fail_stretch);
     v("q1", q1), v("q2", q2), v("visc_switch", visc_switch), v("Hg", Hg), v("hg_elastic", hg_elastic);
+    v("consistency", consistency);
     v("set", set);
   }
 

@@ -2,7 +2,8 @@
 particle volumes follow the motion. Oracles: a homogeneous compression with reference
 resets (volumes and positions shrink together: 1), two bodies pushed into each other
 (each body's det F stays 1 while the overlap holds twice the volume: 2), and the same
-numbers on 1 and 2 MPI ranks."""
+numbers on 1 and 2 MPI ranks. The volume-consistency penalty of pair tlsph acts on the
+same measure: it keeps bodies that are not partners from passing through each other."""
 import numpy as np
 import pytest
 
@@ -89,3 +90,55 @@ run 1000
     # 1 + the second lattice's sum (offset by half a spacing) over the first's: 1.97
     np.testing.assert_allclose(d["c_rho"][overlap], 2.0, atol=0.05)
     np.testing.assert_allclose(d["c_rho"][alone], 1.0, atol=1e-9)
+
+
+COLLIDE = """
+region b block 8.75 14.75 -0.25 5.75 -0.25 5.75
+create_atoms 1 region b
+group b region b
+group a subtract all b
+velocity b set -200 0 0
+compute en all tlsph/energy
+fix int all tlsph/integrate
+timestep 2e-5
+variable gap equal "bound(b,xmin) - bound(a,xmax)"
+variable px equal "mass(all)*vcm(all,x)"
+variable vb equal "vcm(b,x)"
+thermo_style custom step v_gap c_en[6]
+thermo_modify format float %.17g
+fix p all print 50 "${gap} ${px} ${vb} $(c_en[6]:%.17g) $(c_en[1]:%.17g)" file p.txt screen no
+run 2500
+write_dump all custom final.dump id x y z modify format float %.17g
+"""
+
+
+def collide(tmp_path, kc, nranks=1):
+    # two blocks 4 apart (beyond the support 2.01: never partners), the second flying into
+    # the first at 200 m/s; free flight would carry it 10 mm, through the first block
+    coeff = "rho0 7.7e-6 E 210 nu 0.3 skr 2.01" + (f" consistency {kc}" if kc else "")
+    script = header(box="-1 16 -1 7 -1 7", region="-0.25 5.75 -0.25 5.75 -0.25 5.75",
+                    coeff=coeff) + COLLIDE
+    lmp(script, tmp_path, np_ranks=nranks)
+    return np.loadtxt(tmp_path / "p.txt", comments="#")
+
+
+def test_consistency_keeps_bodies_that_are_not_partners_apart(tmp_path):
+    """The volume-consistency penalty (pair_coeff consistency) is a conservative repulsion
+    wherever particles crowd denser than their volumes allow, partners or not: two blocks
+    that would pass through each other collide elastically, with energy conserved to 1e-3
+    (measured 1e-5) and momentum to round-off, and the same on 1 and 2 MPI ranks."""
+    free = collide(tmp_path / "free", 0)
+    assert free[:, 0].min() < -3.0    # without it the blocks interpenetrate
+    p = collide(tmp_path / "kc", 1.0)
+    gap, px, vb, etot, ekin = p.T
+    assert gap.min() > 0.5            # the surfaces repel at kernel range (measured 1.19)
+    # equal elastic blocks exchange their velocities: the flying one stops (measured -0.3
+    # m/s of 200), and during the collision half the kinetic energy was stored
+    assert abs(vb[-1]) < 2.0
+    assert ekin.min() < 0.6 * ekin[0]
+    assert np.abs(px - px[0]).max() < 1e-10 * abs(px[0])
+    assert np.abs(etot - etot[0]).max() < 1e-3 * etot[0]
+    collide(tmp_path / "kc2", 1.0, nranks=2)
+    a, b = read_dump(tmp_path / "kc" / "final.dump"), read_dump(tmp_path / "kc2" / "final.dump")
+    for c in "xyz":
+        np.testing.assert_allclose(a[c], b[c], atol=1e-9)
