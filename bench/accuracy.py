@@ -51,6 +51,9 @@ TABLE4 = dict(skr=2.01, q1=0.6, Hg=10.0, up=0.5, Ec=80.0, cfl=0.3, kernel="wendl
 # the forging examples' low-dissipation method, lowdiss (doc/credibility.md): viscosity with
 # the volumetric switch, the elastic hourglass form at a low coefficient, resets at up 0.25
 LOWDISS = dict(vsw=1, Hg=1.0, hgform="elastic", up=0.25)
+# the forging examples' consistent method: the switch, Hg 1 in MACHDYN's form and the
+# volume-consistency penalty at 0.3 K
+CONSISTENT = dict(vsw=1, Hg=1.0, kc=0.3)
 
 STEEL = dict(rho=7.7e-6, E=210.0, nu=0.3)          # mm, ms, kg, kN, GPa
 
@@ -99,7 +102,8 @@ def pair_line(p, dim3=True):
     hg = f" hourglass {p['Hg']}" if p["Hg"] > 0 else ""
     if hg and p.get("hgform") == "elastic":
         hg += " elastic"
-    return visc + hg
+    kc = f" consistency {p['kc']}" if p.get("kc", 0.0) > 0 else ""
+    return visc + hg + kc
 
 
 def zero_crossings(t, u):
@@ -293,14 +297,16 @@ class Upset(Scene):
     answer = ("frictionless upsetting, F = (sigma_y + H ln(h0/h)) A0 h0 / h, "
               "radius 3 mm, height 12 mm, stroke 2.6 mm")
     error_label = "worst force error |F / F_exact - 1|, 0.03 < ln(h0/h) < 0.2"
-    base = dict(TABLE4, l0=0.75, speed=20.0, vsw=0, hgform="switch")
+    base = dict(TABLE4, l0=0.75, speed=20.0, vsw=0, hgform="switch", kc=0.0)
     knobs = dict(l0=[1.0, 0.75, 0.5, 0.375], skr=[1.5, 2.01, 2.5, 3.0], cfl=[0.1, 0.3, 0.6, 0.9],
                  Hg=[0.0, 10.0, 30.0], q1=[0.0, 0.6, 1.2], kernel=["wendland", "cubic", "spiky"],
                  up=[0.0, 0.3, 0.5, 1.0], Ec=[40.0, 80.0, 160.0, 320.0],
-                 speed=[5.0, 10.0, 20.0, 40.0, 80.0], vsw=[0, 1], hgform=["switch", "elastic"])
+                 speed=[5.0, 10.0, 20.0, 40.0, 80.0], vsw=[0, 1], hgform=["switch", "elastic"],
+                 kc=[0.0, 0.3, 1.0])
     combos = [("q1=0", dict(q1=0.0)), ("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)),
               ("lowdiss", dict(LOWDISS)),
               ("lowdiss l0=0.5", dict(LOWDISS, l0=0.5)),
+              ("consistent", dict(CONSISTENT)), ("consistent l0=0.5", dict(CONSISTENT, l0=0.5)),
               ("q1=0 l0=0.5", dict(q1=0.0, l0=0.5)), ("q1=0 speed=40", dict(q1=0.0, speed=40.0)),
               ("q1=0 l0=0.5 speed=40", dict(q1=0.0, l0=0.5, speed=40.0)),
               ("q1=0 l0=0.375", dict(q1=0.0, l0=0.375))]
@@ -600,6 +606,8 @@ def measure(args):
     src = Path(args.plugin) if args.plugin else ROOT / "build" / args.host / "tlsphplugin.so"
     (build / "tlsphplugin.so").write_bytes(src.read_bytes())
     todo = [(SCENES[s], c, l, p) for s in args.scenes.split(",") for c, l, p in SCENES[s].runs()]
+    if args.only:
+        todo = [t for t in todo if t[2] in args.only.split(",")]
     summ_path = outdir / "summary.json"
     old = json.loads(summ_path.read_text()) if summ_path.exists() else {}
     keep = [r for r in old.get("runs", []) if r["scene"] not in args.scenes.split(",")]
@@ -948,6 +956,9 @@ def main(argv=None):
     ap.add_argument("--plugin", default=None,
                     help="plugin binary to study (default build/HOST/tlsphplugin.so)")
     ap.add_argument("--list", action="store_true", help="print the runs and exit")
+    ap.add_argument("--only", default=None,
+                    help="comma-separated run labels to run (with a separate --out: the summary "
+                         "then holds only these)")
     ap.add_argument("--rescore", action="store_true",
                     help="recompute the errors from the run directories (no runs)")
     args = ap.parse_args(argv)

@@ -24,7 +24,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int RESTART_VERSION = 8;    // layout of the global and per-atom records
+static constexpr int RESTART_VERSION = 9;    // layout of the global and per-atom records
 static constexpr int NGLOBAL = 8;            // global record: count, version, capacity, built,
                                              // work (plastic, viscous, hourglass, fracture)
 static constexpr int NWORK = NGLOBAL - 4;

@@ -30,7 +30,9 @@ class FixTLSPHState : public Fix {
                       // only for the trapezoid of the hourglass work
     PHI0 = 29,        // SPH volume fraction sum_j V_j W in the initial configuration
                       // (compute tlsph/density divides the current one by it)
-    NSTATE = 30
+    CROWD = 30,       // volume-consistency ratio carried over the reference resets (the
+                      // product of each reference period's ratio; 1 at the start)
+    NSTATE = 31
   };
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {

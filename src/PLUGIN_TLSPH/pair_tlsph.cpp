@@ -59,7 +59,7 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
   restartinfo = 1;
   manybody_flag = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
-  comm_forward = 2;    // plastic strain of ghosts (failure), or their consistency factors
+  comm_forward = 3;    // plastic strain of ghosts (failure), their consistency factors or X0
   comm_reverse = 3;    // hourglass force on ghosts, for the hourglass work
   cut_factor = 1.5;
 }
@@ -273,6 +273,9 @@ void PairTLSPH::init_style()
   consistency_on = false;
   for (int t = 1; t <= atom->ntypes; t++) consistency_on = consistency_on || mat[t].consistency > 0.0;
   neighbor->add_request(this, NeighConst::REQ_FULL | (consistency_on ? 0 : NeighConst::REQ_OCCASIONAL));
+  if (consistency_on && (domain->xperiodic || domain->yperiodic || domain->zperiodic))
+    error->all(FLERR, "Pair tlsph consistency needs non-periodic boundaries (it compares "
+                      "reference positions, which are unwrapped)");
 
   // largest support radius per type, from the atoms present (volume given or mass/rho0)
   const int nt = atom->ntypes;
@@ -337,6 +340,7 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
       const int t = atom->type[i];
       st[i][Col::VOL0] = (atom->rmass_flag ? atom->rmass[i] : atom->mass[t]) / mat[t].rho0;
     }
+    if (st[i][Col::CROWD] <= 0.0) st[i][Col::CROWD] = 1.0;
     if (st[i][Col::VOLINIT] <= 0.0) {
       st[i][Col::VOLINIT] = st[i][Col::VOL0];
       st[i][Col::TEMP] = mat[atom->type[i]].T_init;    // first build only
@@ -350,6 +354,17 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   int **firstneigh = list_build->firstneigh;
   const int dim = domain->dimension;
   auto rebuild = [&](int i) { return (mask[i] & gbit) && (!only || (*only)[i]); };
+  // the volume-consistency ratio of the ending reference period carries over the reset
+  if (consistency_on && state->built) {
+    forward_reference();    // the X0 of the ending period, ghosts included
+    for (int i = 0; i < nlocal; i++) {
+      Mat3 F;
+      double phi, phi_aff;
+      if (rebuild(i) && mat[atom->type[i]].consistency > 0.0 && state->npartner[i] > 0 &&
+          deformation(i, F) && consistency_sums(i, F, phi, phi_aff, nullptr))
+        st[i][Col::CROWD] *= phi / phi_aff;
+    }
+  }
   for (int ii = 0; ii < inum; ii++) {    // the initial volume fraction, at the first build
     const int i = ilist[ii];
     if ((mask[i] & gbit) && st[i][Col::PHI0] <= 0.0)
@@ -461,7 +476,8 @@ double PairTLSPH::volume_fraction(int i, const int *jlist, int jnum, const doubl
     const int j = jlist[jj] & NEIGHMASK;
     if (!(atom->mask[j] & gbit)) continue;
     const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-    phi += vol[(size_t) j * stride] * kernel.w(std::sqrt(dx * dx + dy * dy + dz * dz), h);
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    if (r2 < h * h) phi += vol[(size_t) j * stride] * kernel.w(std::sqrt(r2), h);
   }
   return phi;
 }
@@ -613,36 +629,85 @@ void PairTLSPH::refresh_spacing()
   spacing_stale = false;
 }
 
-// Volume consistency (pair_coeff consistency kc): particle i stores
-// E_i = 1/2 kc K V_i max(phi_i / phi0_i - 1, 0)^2, with phi_i = sum_j V_j W(|x_ij|, h_i) the SPH
-// volume fraction over all TLSPH neighbours (partners or not; compute tlsph/density) and
-// phi0_i its initial value. A neighbourhood packed denser than its particles' volumes allow
-// (the crowding that det F does not see) pushes its particles apart; a homogeneous
-// deformation, reference resets and plastic flow leave phi / phi0 at 1 and feel nothing.
-// The force is the exact gradient: on i from each neighbour j,
-// (P_i V_j W'(r, h_i) + P_j V_i W'(r, h_j)) (x_j - x_i) / r with P = kc K V max(ratio - 1, 0)
-// / phi0, so it is central and conserves energy and both momenta. Volumes are the reference
-// ones V0 (J stays near 1 between resets); the energy counts as stored elastic energy.
+// Volume consistency (pair_coeff consistency kc). The SPH volume fraction of particle i over
+// all its TLSPH neighbours, partners or not, phi_i = sum_j V_j W(|x_ij|, h_i), is compared with
+// the same sum for the neighbourhood moved affinely by i's deformation gradient since the last
+// reset, phi_aff_i = sum_j V_j W(|F_i X_ij|, h_i), X_ij the separation in that reference: their
+// ratio is exactly 1 for any homogeneous deformation, however distorted (the lattice
+// quadrature error of phi cancels), and above 1 where particles pack denser than the motion of
+// their neighbourhood explains: pairs and clusters that F does not see, or material that is
+// not bonded (a fold, another body) passing in. The ratio is carried over resets as
+// C_i = S_i phi_i / phi_aff_i (S_i, column CROWD, takes the ratio at each reset), and particle i
+// stores E_i = 1/2 kc K V_i max(C_i - 1, 0)^2. The force is its exact gradient: through phi,
+// central pair forces (P_i V_j W'(r, h_i) + P_j V_i W'(r, h_j)) (x_j - x_i) / r with
+// P = kc K V (C - 1)+ C / phi; through phi_aff, which depends on the positions only by F_i, the
+// force A_i Q_i g_ik on each partner k (minus their sum on i), A = kc K V (C - 1)+ C / phi_aff,
+// Q_i = sum_j V_j W'(|F X_ij|) n_ij (x) X_ij, n_ij = F X_ij / |F X_ij|. Energy, momentum and
+// angular momentum are conserved; the energy counts as stored elastic energy. Volumes and
+// supports are the reference ones (V0, h = skr V0^(1/dim)).
+bool PairTLSPH::consistency_sums(int i, const Mat3 &F, double &phi, double &phi_aff, Mat3 *Q) const
+{
+  double **x = atom->x, **st = state->state;
+  const int gbit = state->groupbit, *mask = atom->mask;
+  const int jnum = list->numneigh[i], *jlist = list->firstneigh[i];
+  const double h = support_radius(i), h2 = h * h, w0 = st[i][Col::VOL0] * kernel.w(0.0, h);
+  const Vec3 Xi(xref.data() + 3 * (size_t) i);
+  phi = phi_aff = w0;
+  if (Q) Q->setZero();
+  for (int jj = 0; jj < jnum; jj++) {
+    const int j = jlist[jj] & NEIGHMASK;
+    if (!(mask[j] & gbit)) continue;
+    const double vj = st[j][Col::VOL0];
+    const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+    const double r2 = dx.squaredNorm();
+    if (r2 < h2) phi += vj * kernel.w(std::sqrt(r2), h);
+    const Vec3 dX = Vec3(xref.data() + 3 * (size_t) j) - Xi, a = F * dX;
+    const double ra2 = a.squaredNorm();
+    if (ra2 < h2 && ra2 > 0.0) {
+      const double ra = std::sqrt(ra2);
+      phi_aff += vj * kernel.w(ra, h);
+      if (Q) *Q += (vj * kernel.dw(ra, h) / ra) * a * dX.transpose();
+    }
+  }
+  return phi_aff > 0.0;
+}
+
+// reference positions of local and ghost TLSPH atoms (the state's X0), for the affine sums
+void PairTLSPH::forward_reference()
+{
+  xref.resize(3 * (size_t) atom->nmax);
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < 3; k++) xref[3 * i + k] = state->state[i][Col::X0 + k];
+  comm_mode = REFERENCE;
+  comm->forward_comm(this);
+  comm_mode = PLASTIC_STRAIN;
+}
+
 void PairTLSPH::consistency_forces()
 {
   double **x = atom->x, **f = atom->f, **st = state->state;
   const int nall = atom->nlocal + atom->nghost, gbit = state->groupbit, *mask = atom->mask;
   state->forward_volume();    // V0 of the ghosts
+  forward_reference();
   cfac.assign(2 * (size_t) atom->nmax, 0.0);    // per atom: P, support radius
+  std::vector<Mat3> AQ(atom->nlocal, Mat3::Zero());
   const int inum = list->inum, *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   double energy = 0.0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const Material &m = mat[atom->type[i]];
-    if (!(mask[i] & gbit) || m.consistency <= 0.0 || st[i][Col::PHI0] <= 0.0) continue;
-    const double phi0 = st[i][Col::PHI0], vi = st[i][Col::VOL0];
-    const double excess = std::max(
-        volume_fraction(i, firstneigh[i], numneigh[i], &st[0][Col::VOL0], FixTLSPHState::NSTATE) /
-                phi0 - 1.0, 0.0);
-    const double k = m.consistency * m.K * vi;
-    cfac[2 * i] = k * excess / phi0;
+    if (!(mask[i] & gbit)) continue;
     cfac[2 * i + 1] = support_radius(i);
+    Mat3 F, Q;
+    double phi, phi_aff;
+    if (m.consistency <= 0.0 || state->npartner[i] == 0 || !deformation(i, F) ||
+        !consistency_sums(i, F, phi, phi_aff, &Q))
+      continue;
+    const double C = st[i][Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
+    const double k = m.consistency * m.K * st[i][Col::VOL0];
+    cfac[2 * i] = k * excess * C / phi;
+    AQ[i] = (k * excess * C / phi_aff) * Q;
     energy += 0.5 * k * excess * excess;
     if (eflag_atom) eatom[i] += 0.5 * k * excess * excess;
   }
@@ -654,18 +719,28 @@ void PairTLSPH::consistency_forces()
     if (!(mask[i] & gbit)) continue;
     const double pi = cfac[2 * i], hi = cfac[2 * i + 1], vi = st[i][Col::VOL0];
     Vec3 fi = Vec3::Zero();
-    for (int jj = 0; jj < numneigh[i]; jj++) {
+    for (int jj = 0; jj < numneigh[i]; jj++) {    // through phi: central pair forces
       const int j = firstneigh[i][jj] & NEIGHMASK;
       if (j >= nall || !(mask[j] & gbit)) continue;
       const double pj = cfac[2 * j], hj = cfac[2 * j + 1];
       if (pi == 0.0 && pj == 0.0) continue;
       const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
-      const double r = dx.norm();
+      const double r2 = dx.squaredNorm(), hmax = std::max(pi > 0.0 ? hi : 0.0, pj > 0.0 ? hj : 0.0);
+      if (r2 >= hmax * hmax) continue;
+      const double r = std::sqrt(r2);
       double c = 0.0;
       if (pi > 0.0 && r < hi) c += pi * st[j][Col::VOL0] * kernel.dw(r, hi);
       if (pj > 0.0 && r < hj) c += pj * vi * kernel.dw(r, hj);
       fi += (c / r) * dx;
     }
+    if (pi > 0.0)    // through phi_aff, that is through F_i: on the partners
+      for (int p = 0; p < state->npartner[i]; p++) {
+        const int kk = state->jlocal[i][p];
+        const double *g = state->bond[i] + p * NBOND + BCol::B_G;
+        const Vec3 fk = AQ[i] * Vec3(g[0], g[1], g[2]);
+        for (int d = 0; d < 3; d++) f[kk][d] += fk[d];
+        fi -= fk;
+      }
     for (int d = 0; d < 3; d++) f[i][d] += fi[d];
   }
   if (tally_requested) state->tally.elastic += energy;
@@ -674,6 +749,11 @@ void PairTLSPH::consistency_forces()
 
 int PairTLSPH::pack_forward_comm(int n, int *ids, double *buf, int, int *)
 {
+  if (comm_mode == REFERENCE) {
+    for (int k = 0; k < n; k++)
+      for (int d = 0; d < 3; d++) buf[3 * k + d] = xref[3 * (size_t) ids[k] + d];
+    return 3 * n;
+  }
   if (comm_mode == CONSISTENCY) {
     for (int k = 0; k < n; k++) {
       buf[2 * k] = cfac[2 * ids[k]];
@@ -687,6 +767,10 @@ int PairTLSPH::pack_forward_comm(int n, int *ids, double *buf, int, int *)
 
 void PairTLSPH::unpack_forward_comm(int n, int first, double *buf)
 {
+  if (comm_mode == REFERENCE) {
+    for (int k = 0; k < 3 * n; k++) xref[3 * (size_t) first + k] = buf[k];
+    return;
+  }
   if (comm_mode == CONSISTENCY) {
     for (int k = 0; k < 2 * n; k++) cfac[2 * (size_t) first + k] = buf[k];
     return;

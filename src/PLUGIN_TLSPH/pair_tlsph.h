@@ -102,7 +102,11 @@ class PairTLSPH : public Pair {
   void refresh_spacing();
   bool consistency_on;          // some type has the volume-consistency penalty
   std::vector<double> cfac;     // per local and ghost atom: consistency factor P, support radius
-  enum { PLASTIC_STRAIN, CONSISTENCY } comm_mode = PLASTIC_STRAIN;    // what forward comm sends
+  std::vector<double> xref;     // per local and ghost atom: reference position X0 (3)
+  enum { PLASTIC_STRAIN, CONSISTENCY, REFERENCE } comm_mode = PLASTIC_STRAIN;    // forward comm
+  void forward_reference();
+  bool consistency_sums(int i, const TLSPH::Mat3 &F, double &phi, double &phi_aff,
+                        TLSPH::Mat3 *Q) const;
   void consistency_forces();
 };
 

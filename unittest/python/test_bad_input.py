@@ -134,6 +134,10 @@ CASES = [
     case("pc_viscosity_one_value", PAIR, dict(coeff=f"1 1 {STEEL} viscosity 0.6"), ["missing value"]),
     case("pc_strength_no_value", PAIR, dict(coeff=f"1 1 {STEEL} strength"),
          ["missing value for strength"]),
+    case("pc_consistency_negative", PAIR, dict(coeff=f"1 1 {STEEL} consistency -0.3"),
+         ["consistency kc must be >= 0"]),
+    case("pc_consistency_no_value", PAIR, dict(coeff=f"1 1 {STEEL} consistency"),
+         ["missing value"]),
     # ---- fix tlsph/state
     case("state_volume_zero", "tlsph/state", dict(state="fix state all tlsph/state volume 0"),
          ["volume must be > 0"]),

@@ -142,3 +142,40 @@ def test_consistency_keeps_bodies_that_are_not_partners_apart(tmp_path):
     a, b = read_dump(tmp_path / "kc" / "final.dump"), read_dump(tmp_path / "kc2" / "final.dump")
     for c in "xyz":
         np.testing.assert_allclose(a[c], b[c], atol=1e-9)
+
+
+def test_consistency_ratio_stays_one_in_a_distorting_homogeneous_flow(tmp_path):
+    """An isochoric stretch x, y -> s x, s y, z -> z / s^2 to s = 1.25 (axial strain 0.45)
+    with four reference resets: the SPH volume fraction over its initial value drifts by the
+    lattice quadrature error of the kernel (percent), while the consistency ratio, which
+    compares it with the same sum for the affinely moved neighbourhood, stays 1 to round-off
+    on every particle, surface included, and the penalty stores no energy."""
+    steps, dt = 400, 1e-5
+    rate = 0.25 / (steps * dt)
+    script = header(box="-4 12 -4 12 -4 12", region="-0.25 7.75 -0.25 7.75 -0.25 7.75",
+                    coeff="rho0 7.7e-6 E 210 nu 0.3 skr 2.01 consistency 0.3") + f"""
+fix reset all tlsph/reset every 100
+variable rate equal {rate}
+fix x0 all store/state 0 x y z
+variable s equal "1 + v_rate*time"
+variable dx atom "(v_s - 1)*(f_x0[1] - 3.5)"
+variable dy atom "(v_s - 1)*(f_x0[2] - 3.5)"
+variable dz atom "(1/(v_s*v_s) - 1)*(f_x0[3] - 3.5)"
+variable vx atom "v_rate*(f_x0[1] - 3.5)"
+variable vy atom "v_rate*(f_x0[2] - 3.5)"
+variable vz atom "-2*v_rate/(v_s*v_s*v_s)*(f_x0[3] - 3.5)"
+fix m all move variable v_dx v_dy v_dz v_vx v_vy v_vz
+compute rho all tlsph/density
+compute en all tlsph/energy
+timestep {dt}
+dump d all custom {steps} out.dump id x y z c_rho f_state[31] f_state[24]
+dump_modify d format float %.17g
+thermo_style custom step pe c_en[2]
+run {steps}
+"""
+    r = lmp(script, tmp_path)
+    d = read_dump(tmp_path / "out.dump")
+    assert d["f_state[24]"].min() == 4
+    drift = np.abs(d["c_rho"] - 1.0)
+    assert np.median(drift) > 1e-3    # the plain ratio drifts (the oracle can tell)
+    np.testing.assert_allclose(d["f_state[31]"], 1.0, atol=1e-10)
