@@ -193,12 +193,18 @@ def volume_consistency(frame, l0, skr):
     over the initial volume (the lattice billets' particles have equal V_init)."""
     pos = np.c_[frame["x"], frame["y"], frame["z"]]
     inner = complete_kernel(pos, skr * l0)
-    r = frame["density_ratio"][inner]
-    return dict(interior_particles=int(inner.sum()),
-                density_ratio_median=round(float(np.median(r)), 4) if len(r) else None,
-                density_ratio_p95_abs_dev=(round(float(np.percentile(np.abs(r - 1), 95)), 4)
-                                           if len(r) else None),
-                volume_over_initial=round(float(np.mean(frame["detF"])), 5))
+    out = dict(interior_particles=int(inner.sum()))
+    # density_ratio: against the initial lattice (includes the kernel's quadrature drift
+    # under distortion); crowding: against the affinely moved neighbourhood (drift-free)
+    for col in ("density_ratio", "crowding"):
+        if col not in frame:
+            continue
+        r = frame[col][inner]
+        out[f"{col}_median"] = round(float(np.median(r)), 4) if len(r) else None
+        out[f"{col}_p95_abs_dev"] = (round(float(np.percentile(np.abs(r - 1), 95)), 4)
+                                     if len(r) else None)
+    out["volume_over_initial"] = round(float(np.mean(frame["detF"])), 5)
+    return out
 
 
 # ----------------------------------------------------------------------------- readers

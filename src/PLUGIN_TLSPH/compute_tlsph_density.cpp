@@ -14,6 +14,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "fix_tlsph_state.h"
 #include "force.h"
@@ -21,6 +22,8 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair_tlsph.h"
+
+#include <cstring>
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -30,7 +33,11 @@ ComputeTLSPHDensity::ComputeTLSPHDensity(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), pair(nullptr), state(nullptr), list(nullptr), nmax(0),
     ratio(nullptr), volume(nullptr)
 {
-  if (narg != 3) error->all(FLERR, "Compute tlsph/density takes no arguments");
+  if (narg == 4 && strcmp(arg[3], "affine") == 0)
+    affine = true;
+  else if (narg != 3)
+    error->all(FLERR, "Compute tlsph/density: unknown argument '{}'; expected none or affine",
+               arg[3]);
   peratom_flag = 1;
   size_peratom_cols = 0;
   comm_forward = 1;
@@ -45,6 +52,9 @@ ComputeTLSPHDensity::~ComputeTLSPHDensity()
 void ComputeTLSPHDensity::init()
 {
   pair = PairTLSPH::find(lmp, "Compute tlsph/density");
+  if (affine && (domain->xperiodic || domain->yperiodic || domain->zperiodic))
+    error->all(FLERR, "Compute tlsph/density affine needs non-periodic boundaries (it compares "
+                      "reference positions, which are unwrapped)");
   neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
 }
 
@@ -80,6 +90,20 @@ void ComputeTLSPHDensity::compute_peratom()
   }
   comm->forward_comm(this);
   neighbor->build_one(list);
+  if (affine) {    // the consistency ratio, carried over the resets
+    state->forward_volume();
+    pair->forward_reference();
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      TLSPH::Mat3 F;
+      double phi, phi_aff;
+      if ((mask[i] & groupbit) && (mask[i] & sbit) && state->npartner[i] > 0 &&
+          pair->deformation(i, F) &&
+          pair->consistency_sums(i, F, list->firstneigh[i], list->numneigh[i], phi, phi_aff, nullptr))
+        ratio[i] = st[i][Col::CROWD] * phi / phi_aff;
+    }
+    return;
+  }
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit) || !(mask[i] & sbit) || st[i][Col::PHI0] <= 0.0) continue;

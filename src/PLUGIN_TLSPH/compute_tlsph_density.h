@@ -27,6 +27,7 @@ class ComputeTLSPHDensity : public Compute {
   int nmax;
   double *ratio;     // output: volume fraction now over its value in the initial configuration
   double *volume;    // current particle volume V0 det F, local and ghost
+  bool affine = false;    // output the consistency ratio against the affine neighbourhood
 };
 
 }    // namespace LAMMPS_NS

@@ -361,7 +361,8 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
       Mat3 F;
       double phi, phi_aff;
       if (rebuild(i) && mat[atom->type[i]].consistency > 0.0 && state->npartner[i] > 0 &&
-          deformation(i, F) && consistency_sums(i, F, phi, phi_aff, nullptr))
+          deformation(i, F) &&
+          consistency_sums(i, F, list->firstneigh[i], list->numneigh[i], phi, phi_aff, nullptr))
         st[i][Col::CROWD] *= phi / phi_aff;
     }
   }
@@ -645,11 +646,11 @@ void PairTLSPH::refresh_spacing()
 // Q_i = sum_j V_j W'(|F X_ij|) n_ij (x) X_ij, n_ij = F X_ij / |F X_ij|. Energy, momentum and
 // angular momentum are conserved; the energy counts as stored elastic energy. Volumes and
 // supports are the reference ones (V0, h = skr V0^(1/dim)).
-bool PairTLSPH::consistency_sums(int i, const Mat3 &F, double &phi, double &phi_aff, Mat3 *Q) const
+bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnum, double &phi,
+                                 double &phi_aff, Mat3 *Q) const
 {
   double **x = atom->x, **st = state->state;
   const int gbit = state->groupbit, *mask = atom->mask;
-  const int jnum = list->numneigh[i], *jlist = list->firstneigh[i];
   const double h = support_radius(i), h2 = h * h, w0 = st[i][Col::VOL0] * kernel.w(0.0, h);
   const Vec3 Xi(xref.data() + 3 * (size_t) i);
   phi = phi_aff = w0;
@@ -702,7 +703,7 @@ void PairTLSPH::consistency_forces()
     Mat3 F, Q;
     double phi, phi_aff;
     if (m.consistency <= 0.0 || state->npartner[i] == 0 || !deformation(i, F) ||
-        !consistency_sums(i, F, phi, phi_aff, &Q))
+        !consistency_sums(i, F, firstneigh[i], numneigh[i], phi, phi_aff, &Q))
       continue;
     const double C = st[i][Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
     const double k = m.consistency * m.K * st[i][Col::VOL0];

@@ -63,6 +63,12 @@ class PairTLSPH : public Pair {
   // its neighbour list, with V_j = vol[j * stride] and h_i = skr V_i^(1/dim) (so that a
   // homogeneous compression leaves it unchanged)
   double volume_fraction(int i, const int *jlist, int jnum, const double *vol, int stride) const;
+  // the same sum with reference volumes, and the sum for the neighbourhood moved affinely
+  // by F since the last reset (the volume consistency of pair_coeff consistency; needs
+  // forward_reference() and the ghosts' V0 first); with Q, also dphi_aff/dF contracted
+  bool consistency_sums(int i, const TLSPH::Mat3 &F, const int *jlist, int jnum, double &phi,
+                        double &phi_aff, TLSPH::Mat3 *Q) const;
+  void forward_reference();    // reference positions X0 of local and ghost atoms
 
  protected:
   double *tripratio;
@@ -104,9 +110,6 @@ class PairTLSPH : public Pair {
   std::vector<double> cfac;     // per local and ghost atom: consistency factor P, support radius
   std::vector<double> xref;     // per local and ghost atom: reference position X0 (3)
   enum { PLASTIC_STRAIN, CONSISTENCY, REFERENCE } comm_mode = PLASTIC_STRAIN;    // forward comm
-  void forward_reference();
-  bool consistency_sums(int i, const TLSPH::Mat3 &F, double &phi, double &phi_aff,
-                        TLSPH::Mat3 *Q) const;
   void consistency_forces();
 };
 

@@ -71,10 +71,11 @@ region b block 13.75 25.75 -0.25 7.75 -0.25 7.75
 create_atoms 1 region b
 group b region b
 compute rho all tlsph/density
+compute rhoa all tlsph/density affine
 compute F all tlsph/defgrad
 fix m b move linear -8000 -500 0
 timestep 1e-6
-dump d all custom 1000 out.dump id x y z c_rho c_F[10]
+dump d all custom 1000 out.dump id x y z c_rho c_F[10] c_rhoa
 dump_modify d format float %.15g
 run 1000
 """
@@ -90,6 +91,9 @@ run 1000
     # 1 + the second lattice's sum (offset by half a spacing) over the first's: 1.97
     np.testing.assert_allclose(d["c_rho"][overlap], 2.0, atol=0.05)
     np.testing.assert_allclose(d["c_rho"][alone], 1.0, atol=1e-9)
+    # against the affinely moved neighbourhood (here each body's own, at rest): the same
+    np.testing.assert_allclose(d["c_rhoa"][overlap], 2.0, atol=0.05)
+    np.testing.assert_allclose(d["c_rhoa"][alone], 1.0, atol=1e-9)
 
 
 COLLIDE = """
@@ -166,9 +170,10 @@ variable vy atom "v_rate*(f_x0[2] - 3.5)"
 variable vz atom "-2*v_rate/(v_s*v_s*v_s)*(f_x0[3] - 3.5)"
 fix m all move variable v_dx v_dy v_dz v_vx v_vy v_vz
 compute rho all tlsph/density
+compute rhoa all tlsph/density affine
 compute en all tlsph/energy
 timestep {dt}
-dump d all custom {steps} out.dump id x y z c_rho f_state[31] f_state[24]
+dump d all custom {steps} out.dump id x y z c_rho c_rhoa f_state[31] f_state[24]
 dump_modify d format float %.17g
 thermo_style custom step pe c_en[2]
 run {steps}
@@ -179,3 +184,4 @@ run {steps}
     drift = np.abs(d["c_rho"] - 1.0)
     assert np.median(drift) > 1e-3    # the plain ratio drifts (the oracle can tell)
     np.testing.assert_allclose(d["f_state[31]"], 1.0, atol=1e-10)
+    np.testing.assert_allclose(d["c_rhoa"], 1.0, atol=1e-10)

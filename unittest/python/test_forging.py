@@ -99,7 +99,7 @@ def test_every_output_is_written_and_loads_in_ovito(forging_run, name):
     names = set(p.keys())
     for prop in ["Position", "Velocity", "Aspherical Shape", "Orientation", "von_mises",
                  "plastic_strain", "plastic_strain_rate", "partners", "exx", "eyz",
-                 "density_ratio"]:
+                 "density_ratio", "crowding"]:
         assert prop in names, (prop, names)
     assert any(n.lower() == "detf" for n in names)
     shape = np.asarray(p["Aspherical Shape"])
