@@ -332,8 +332,8 @@ def scripted(c, tmp_path):
     rst = tmp_path / "w.restart"
     stl = "plane.stl"
     if c["script"] == "state_layout":
-        # fix tlsph/state global record: int size 64, then 7, version 8, capacity, built, 4 works
-        patch(rst, struct.pack("<i", 64) + struct.pack("<dd", 7.0, 8.0),
+        # fix tlsph/state global record: int size 64, then 7, version 9, capacity, built, 4 works
+        patch(rst, struct.pack("<i", 64) + struct.pack("<dd", 7.0, 9.0),
               struct.pack("<i", 64) + struct.pack("<dd", 7.0, 99.0))
     elif c["script"] == "die_record":
         # fix tlsph/die global record: int size (17 + 2 x 8 faces) x 8, then version 3, 8 faces
