@@ -6,8 +6,11 @@
    a homogeneous compression leaves it unchanged), over the same sum in the initial
    configuration (stored when the partners were first built). A method whose volumes
    follow the motion keeps it at 1; particles that crowd together while det F does not see
-   it (spurious compaction) read above 1, particles that drift apart below 1. Near free surfaces and dies the kernel is truncated, so the ratio
-   is meaningful in the interior and where the surface was already a surface at the start.
+   it (spurious compaction) read above 1, particles that drift apart below 1. Near free
+   surfaces and dies the kernel is truncated, so the ratio is meaningful in the interior
+   and where the surface was already a surface at the start. With affine: the ratio against
+   the affinely moved neighbourhood instead (PairTLSPH::consistency_sums), carried over
+   resets, which a distortion without crowding leaves at 1.
 ------------------------------------------------------------------------- */
 
 #include "compute_tlsph_density.h"
@@ -22,9 +25,9 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair_tlsph.h"
+#include "update.h"
 
 #include <cstring>
-#include "update.h"
 
 using namespace LAMMPS_NS;
 using Col = FixTLSPHState::Column;
@@ -81,14 +84,6 @@ void ComputeTLSPHDensity::compute_peratom()
   double **st = state->state;
   const int *mask = atom->mask;
   const int sbit = state->groupbit;
-  for (int i = 0; i < nlocal; i++) {
-    volume[i] = 0.0;
-    if (!(mask[i] & sbit)) continue;
-    TLSPH::Mat3 F;
-    const bool have_F = state->npartner[i] > 0 && pair->deformation(i, F);
-    volume[i] = st[i][Col::VOL0] * (have_F ? F.determinant() : 1.0);
-  }
-  comm->forward_comm(this);
   neighbor->build_one(list);
   if (affine) {    // the consistency ratio, carried over the resets
     state->forward_volume();
@@ -104,6 +99,14 @@ void ComputeTLSPHDensity::compute_peratom()
     }
     return;
   }
+  for (int i = 0; i < nlocal; i++) {    // current volumes V0 det F, ghosts included
+    volume[i] = 0.0;
+    if (!(mask[i] & sbit)) continue;
+    TLSPH::Mat3 F;
+    const bool have_F = state->npartner[i] > 0 && pair->deformation(i, F);
+    volume[i] = st[i][Col::VOL0] * (have_F ? F.determinant() : 1.0);
+  }
+  comm->forward_comm(this);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit) || !(mask[i] & sbit) || st[i][Col::PHI0] <= 0.0) continue;
