@@ -297,13 +297,15 @@ class Upset(Scene):
     answer = ("frictionless upsetting, F = (sigma_y + H ln(h0/h)) A0 h0 / h, "
               "radius 3 mm, height 12 mm, stroke 2.6 mm")
     error_label = "worst force error |F / F_exact - 1|, 0.03 < ln(h0/h) < 0.2"
-    base = dict(TABLE4, l0=0.75, speed=20.0, vsw=0, hgform="switch", kc=0.0)
+    base = dict(TABLE4, l0=0.75, speed=20.0, vsw=0, hgform="switch", kc=0.0, surf=0)
     knobs = dict(l0=[1.0, 0.75, 0.5, 0.375], skr=[1.5, 2.01, 2.5, 3.0], cfl=[0.1, 0.3, 0.6, 0.9],
                  Hg=[0.0, 10.0, 30.0], q1=[0.0, 0.6, 1.2], kernel=["wendland", "cubic", "spiky"],
                  up=[0.0, 0.3, 0.5, 1.0], Ec=[40.0, 80.0, 160.0, 320.0],
                  speed=[5.0, 10.0, 20.0, 40.0, 80.0], vsw=[0, 1], hgform=["switch", "elastic"],
-                 kc=[0.0, 0.3, 1.0])
-    combos = [("q1=0", dict(q1=0.0)), ("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)),
+                 kc=[0.0, 0.3, 1.0], surf=[0, 1])
+    combos = [("q1=0 surf=1", dict(q1=0.0, surf=1)), ("consistent surf=1", dict(CONSISTENT, surf=1)),
+              ("lowdiss surf=1", dict(LOWDISS, surf=1)),
+              ("consistent surf=1 l0=0.5", dict(CONSISTENT, surf=1, l0=0.5)),("q1=0", dict(q1=0.0)), ("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)),
               ("lowdiss", dict(LOWDISS)),
               ("lowdiss l0=0.5", dict(LOWDISS, l0=0.5)),
               ("consistent", dict(CONSISTENT)), ("consistent l0=0.5", dict(CONSISTENT, l0=0.5)),
@@ -335,7 +337,7 @@ class Upset(Scene):
         stlgen.write_binary(rundir / "plane.stl", stlgen.plane(half=20.0, n=4))
         l0, h = p["l0"], self.H0
         reset = f"fix reset all tlsph/reset up {p['up']}\n" if p["up"] > 0 else ""
-        die = f"stiffness {p['Ec']} damping 0.5"
+        die = f"stiffness {p['Ec']} damping 0.5" + (" surface yes" if p.get("surf") else "")
         return f"""units si
 atom_style atomic
 atom_modify map array

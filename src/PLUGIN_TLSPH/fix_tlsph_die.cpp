@@ -12,7 +12,18 @@
      damping  f_k -= 2 zeta sqrt(m_i k_k) (v_rel . n_k), f_k >= 0
      friction incremental tangential spring h (Cundall-Strack) with k_t = sum k_k,
               |h| <= min(mu |F_n|, m_f k A_i), A_i = V0^(2/3)
-   Energy (issue 8): the die does work W = sum (F_n + F_n+1)/2 . dD on the particles; the
+   With 'surface yes' the nearest contact acts at the particle's surface point
+   x_s = x_i + F_i d instead of its centre: a = R min(s, 1), s = |F_c^T n| (F_c = F_i F_r,
+   F_r the F of the last reset), the half thickness along n of the particle's initial
+   sphere; d = -(a / s^2) F_r F_c^T n, so that n . F_i d = -a; delta = a - d_k. The force
+   is spread over i and its partners with the weights w of that extrapolation,
+   x_s = sum w_j x_j (sum w_j = 1), which on a flat face are the gradient of delta (a
+   conservative load). For a uniform stress these are the nodal forces of the discrete
+   surface integral that pair tlsph's forces imply (on a flat face 1.5 on the first
+   particle layer and -0.5 on the second): a homogeneous compression is then in
+   equilibrium with the die, which a load on the first layer alone is not (that layer
+   unloads elastically and sticks).
+   Energy: the die does work W = sum (F_n + F_n+1)/2 . dD on the particles; the
    contact forces do sum (F_n + F_n+1)/2 . dx_i on them; the difference is the energy the
    contact takes up (stored penalty energy U = sum U(delta_k), normal damping, friction),
    so that W = change of the billet's energy + contact energy.
@@ -28,6 +39,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_tlsph_state.h"
+#include "pair_tlsph.h"
 #include "tlsph_args.h"
 #include "tlsph_contact.h"
 #include "tlsph_kernel.h"
@@ -53,11 +65,13 @@ using TLSPH::hertz_force;
 using TLSPH::hertz_stiffness;
 
 static constexpr int RESTART_VERSION = 3;
+static constexpr double W2_MAX = 3.0;    // largest sum of squared surface-load weights
 static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
 
 FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), area_total(0.0), motion(Motion::NONE), stroke(0.0), Ec(0.0), Hp(1.0),
     radius(0.0), damping(0.0), mu(0.0), mfactor(0.0), kshear(0.0), state(nullptr),
+    surface_load(false), pair(nullptr),
     peratom(nullptr), face_steps(0), vtp_every(0), ncontact(0.0), maxpen(0.0), work(0.0),
     econtact(0.0), estored(0.0), efriction(0.0), reduced(0), fill_reduced(0)
 {
@@ -73,6 +87,7 @@ FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
 
   restart_global = 1;
   restart_peratom = 1;
+  comm_reverse = 3;
   vector_flag = 1;
   size_vector = 16;
   global_freq = 1;
@@ -176,6 +191,13 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
       need(iarg, 1, "shear_yield");
       kshear = positive(num(iarg + 1), "shear_yield");
       iarg += 2;
+    } else if (key == "surface") {
+      need(iarg, 1, "surface");
+      const std::string word = arg[iarg + 1];
+      if (word != "yes" && word != "no")
+        error->all(FLERR, "Fix tlsph/die surface must be yes or no, got '{}'", word);
+      surface_load = word == "yes";
+      iarg += 2;
     } else if (key == "vtp") {
       need(iarg, 2, "vtp");
       const bigint every = TLSPH::arg_integer(lmp, "fix tlsph/die", "vtp", arg[iarg + 1]);
@@ -188,7 +210,7 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
       error->all(FLERR,
                  "Unknown fix tlsph/die keyword '{}'; expected scale, rotate, translate, "
                  "velocity, move, stroke, stiffness, hertz, radius, damping, friction, "
-                 "friction_factor, shear_yield or vtp",
+                 "friction_factor, shear_yield, surface or vtp",
                  key);
   }
   if (Ec <= 0.0) error->all(FLERR, "Fix tlsph/die needs the contact stiffness: stiffness E_c");
@@ -288,11 +310,12 @@ void FixTLSPHDie::init()
       error->all(FLERR, "Fix tlsph/die: variable '{}' is not equal-style", c.var);
   }
   state = nullptr;
-  if (radius <= 0.0 || mfactor > 0.0) {
+  pair = surface_load ? PairTLSPH::find(lmp, "Fix tlsph/die surface yes") : nullptr;
+  if (radius <= 0.0 || mfactor > 0.0 || surface_load) {
     auto fixes = modify->get_fix_by_style("^tlsph/state$");
     if (fixes.size() != 1)
       error->all(FLERR, "Fix tlsph/die takes the particle spacing from fix tlsph/state: define "
-                        "one, or give radius (and no friction_factor)");
+                        "one, or give radius (and no friction_factor or surface)");
     state = dynamic_cast<FixTLSPHState *>(fixes[0]);
   }
 }
@@ -427,37 +450,104 @@ void FixTLSPHDie::contact(int i)
   const Vec3 p = Vec3(atom->x[i][0], atom->x[i][1], atom->x[i][2]) - disp;
   accepted.clear();
   if (p.allFinite()) find_contacts(p, R);
-  if (accepted.empty()) {
-    for (int k = 0; k < NCOL; k++) pa[k] = 0.0;
-    return;
-  }
+  TLSPH::Mat3 F, Freset;
+  const bool spread = pair && !accepted.empty() && pair->deformation(i, F);
+  if (spread) Freset = TLSPH::mat_from9(&state->state[i][FixTLSPHState::FTOT]);
   const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-  const Vec3 vrel = Vec3(atom->v[i][0], atom->v[i][1], atom->v[i][2]) - vel;
+  const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
   const bool tally = !update->setupflag;
-  Vec3 Fn = Vec3::Zero();
+  vsurf = vi;
+  Vec3 Fn = Vec3::Zero(), Fcentre = Vec3::Zero();    // all normal forces, those at the centre
   double kn_sum = 0.0;
+  bool touching = false;
   for (const Contact &c : accepted) {
-    const double delta = R - c.dist;
+    double delta = R - c.dist;
+    Vec3 vrel = vi - vel;
+    const bool here = spread && !touching;    // the nearest contact acts at the surface
+    if (here) {    // the surface point: delta, its velocity, the weights of its force
+      // the particle's half thickness along n, a = R |F_c^T n| (F_c = F F_reset, its
+      // initial sphere deformed; at most R), and the offset d (since the last reset) to
+      // that point, d = F_reset (-R N0) with N0 = F_c^T n / |F_c^T n| the face normal in
+      // the initial frame: then delta = a - dist is a function of the positions and
+      // w_j f n its gradient
+      const Vec3 FcTn = (F * Freset).transpose() * c.n;
+      const double s = FcTn.norm(), a = R * std::min(s, 1.0);
+      delta = a - c.dist;
+      if (!(delta > 0.0)) continue;
+      const Vec3 d = (-a / (s * s)) * (Freset * FcTn);    // n . F d = -a
+      pair->extrapolation_weights(i, d, wts);
+      limit_weights(wts);
+      vrel = point_velocity(wts) - vel;
+    }
     const double kn = hertz_stiffness(Ec, R, delta);
     const double f = hertz_force(Ec, R, delta, damping, m, vrel.dot(c.n));
+    if (!touching) vsurf = vrel + vel;    // the nearest contact carries the friction
+    touching = true;
     Fn += f * c.n;
+    if (here)
+      apply(wts, f * c.n);
+    else
+      Fcentre += f * c.n;
     kn_sum += kn;
     estored += hertz_energy(Ec, R, delta);
     if (tally) face_fn[c.face] += f;
     face_pen[c.face] = std::max(face_pen[c.face], delta);
     maxpen = std::max(maxpen, delta);
   }
+  if (!touching) {
+    for (int k = 0; k < NCOL; k++) pa[k] = 0.0;
+    return;
+  }
   // the die map counts every face within the contact distance as touched, not only the
   // accepted contact planes: a particle covers about l0 x l0 of a finely meshed surface
   for (const Contact &c : cand) face_touched[c.face] = 1.0;
-  const Vec3 F = Fn + friction(pa + HIST, Fn, kn_sum, vrel, m, i);
+  const Vec3 Ft = friction(pa + HIST, Fn, kn_sum, vsurf - vel, m, i);
+  const Vec3 Fc = Fn + Ft;
+  const Vec3 Fi = spread ? Fcentre : Vec3(Fcentre + Ft);
+  if (spread) apply(wts, Ft);
+  for (int k = 0; k < 3; k++) atom->f[i][k] += Fi[k];
   for (int k = 0; k < 3; k++) {
-    atom->f[i][k] += F[k];
-    pa[FX + k] = F[k];
-    fsum[k] += F[k];
+    pa[FX + k] = Fc[k];
+    fsum[k] += Fc[k];
   }
   pa[FLAG] = 1.0;
   ncontact += 1.0;
+}
+
+/* ----------------------------------------------------------------------
+   the contact point's effective mass is m / sum w_j^2 (equal masses): 1 / 2.33 of the
+   particle's on a flat face of a cubic lattice, far less where a particle's
+   neighbourhood is one-sided (a billet edge), where the contact would then ring faster
+   than the time step resolves. Above W2_MAX the weights are blended with the particle's
+   own, w <- lambda w + (1 - lambda) e_i (the point moves towards the centre; the weights
+   still sum to 1), lambda the largest value with sum w^2 <= W2_MAX.
+------------------------------------------------------------------------- */
+
+void FixTLSPHDie::limit_weights(std::vector<std::pair<int, double>> &w) const
+{
+  double others = 0.0;    // sum of the partners' w_j^2
+  for (size_t k = 1; k < w.size(); k++) others += w[k].second * w[k].second;
+  const double b = w[0].second - 1.0;
+  if (others + w[0].second * w[0].second <= W2_MAX) return;
+  // (1 + lambda b)^2 + lambda^2 others = W2_MAX
+  const double qa = others + b * b;
+  const double lambda = (-b + std::sqrt(b * b + qa * (W2_MAX - 1.0))) / qa;
+  for (size_t k = 1; k < w.size(); k++) w[k].second *= lambda;
+  w[0].second = 1.0 + lambda * b;
+}
+
+// force Fk at a particle's surface point, spread with the extrapolation weights
+void FixTLSPHDie::apply(const std::vector<std::pair<int, double>> &w, const Vec3 &Fk)
+{
+  for (const auto &[j, wj] : w)
+    for (int k = 0; k < 3; k++) fload[3 * j + k] += wj * Fk[k];
+}
+
+Vec3 FixTLSPHDie::point_velocity(const std::vector<std::pair<int, double>> &w) const
+{
+  Vec3 v = Vec3::Zero();
+  for (const auto &[j, wj] : w) v += wj * Vec3(atom->v[j][0], atom->v[j][1], atom->v[j][2]);
+  return v;
 }
 
 /* ----------------------------------------------------------------------
@@ -514,6 +604,7 @@ void FixTLSPHDie::post_force(int /*vflag*/)
   for (double &s : fsum) s = 0.0;
   ncontact = maxpen = estored = 0.0;
   const bool keep = update->setupflag && prev_read;
+  if (pair) fload.assign(3 * (atom->nlocal + atom->nghost), 0.0);
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) {
       for (int k = 0; k < NCOL; k++) peratom[i][k] = 0.0;
@@ -524,6 +615,11 @@ void FixTLSPHDie::post_force(int /*vflag*/)
     if (keep)    // the restart's forces are those the first step pairs with its own
       for (int k = 0; k < 3; k++) peratom[i][FX + k] = fold[k];
     tally_contact_energy(i, fold);
+  }
+  if (pair) {    // surface loads: the ghosts' shares to their owners, then onto f
+    comm->reverse_comm(this);
+    for (int i = 0; i < atom->nlocal; i++)
+      for (int k = 0; k < 3; k++) atom->f[i][k] += fload[3 * i + k];
   }
   // work the die does on the particles over the step (trapezoid in the force)
   for (int k = 0; k < 3; k++) {
@@ -537,12 +633,13 @@ void FixTLSPHDie::post_force(int /*vflag*/)
 }
 
 // energy the contact takes up over the step: the die's work on particle i minus the
-// contact force's work on it, (F_n + F_n+1)/2 . (dD - dx_i), dx_i = dt v(n+1/2)
+// contact force's work on it, (F_n + F_n+1)/2 . (dD - dx_i), dx_i = dt v(n+1/2) of the
+// point the force acts at
 void FixTLSPHDie::tally_contact_energy(int i, const double *fold)
 {
   if (update->setupflag) return;
-  const double *fnew = peratom[i] + FX, *v = atom->v[i], dt = update->dt;
-  for (int k = 0; k < 3; k++) econtact += 0.5 * (fold[k] + fnew[k]) * (step_disp[k] - dt * v[k]);
+  const double *fnew = peratom[i] + FX, dt = update->dt;
+  for (int k = 0; k < 3; k++) econtact += 0.5 * (fold[k] + fnew[k]) * (step_disp[k] - dt * vsurf[k]);
 }
 
 void FixTLSPHDie::end_of_step()
@@ -753,6 +850,21 @@ int FixTLSPHDie::size_restart(int /*nlocal*/)
 int FixTLSPHDie::maxsize_restart()
 {
   return NCOL + 1;
+}
+
+int FixTLSPHDie::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int k = 0; k < 3; k++) buf[m++] = fload[3 * i + k];
+  return m;
+}
+
+void FixTLSPHDie::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) fload[3 * list[i] + k] += buf[m++];
 }
 
 double FixTLSPHDie::memory_usage()

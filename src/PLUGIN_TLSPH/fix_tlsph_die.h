@@ -39,6 +39,8 @@ class FixTLSPHDie : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
   double memory_usage() override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 
  private:
   // per-atom columns: 1-3 contact force, 4 in-contact flag (output); 5-7 friction history
@@ -72,6 +74,13 @@ class FixTLSPHDie : public Fix {
   // contact law
   double Ec, Hp, radius, damping, mu, mfactor, kshear;
   class FixTLSPHState *state;
+  // surface load: the contact acts at the particle's surface point x_i + F_i d, spread
+  // over i and its partners with the weights of that extrapolation (pair tlsph's)
+  bool surface_load;
+  class PairTLSPH *pair;
+  std::vector<double> fload;    // those forces on local and ghost atoms, this step
+  std::vector<std::pair<int, double>> wts;    // the nearest contact's weights
+  TLSPH::Vec3 vsurf;    // velocity of particle i's (first) contact point, this step
 
   // per-atom and per-face data
   double **peratom;
@@ -100,6 +109,9 @@ class FixTLSPHDie : public Fix {
   void update_index();
   void find_contacts(const TLSPH::Vec3 &, double);
   void contact(int);
+  void apply(const std::vector<std::pair<int, double>> &, const TLSPH::Vec3 &);
+  void limit_weights(std::vector<std::pair<int, double>> &) const;
+  TLSPH::Vec3 point_velocity(const std::vector<std::pair<int, double>> &) const;
   TLSPH::Vec3 friction(double *, const TLSPH::Vec3 &, double, const TLSPH::Vec3 &, double, int);
   void tally_contact_energy(int, const double *);
   void reduce_tallies();

@@ -877,6 +877,22 @@ bool PairTLSPH::deformation(int i, Mat3 &F) const
   return F.determinant() > 0.0;
 }
 
+// x_i + F_i d with F_i = sum_j x_ij (x) g_ij (Eq. 8): w_j = g_ij . d, w_i = 1 - sum_j w_j
+void PairTLSPH::extrapolation_weights(int i, const Vec3 &d,
+                                      std::vector<std::pair<int, double>> &w) const
+{
+  const int n = state->npartner[i];
+  w.resize(n + 1);
+  double sum = 0.0;
+  for (int p = 0; p < n; p++) {
+    const double *g = state->bond[i] + p * NBOND + BCol::B_G;
+    const double wj = g[0] * d[0] + g[1] * d[1] + g[2] * d[2];
+    w[p + 1] = {state->jlocal[i][p], wj};
+    sum += wj;
+  }
+  w[0] = {i, 1.0 - sum};
+}
+
 // Cauchy stress of particle i at its deformation F (Eq. 19) from the unrotated deviator and
 // the EOS; zero for an inverted particle, which gets no stress force either
 Mat3 PairTLSPH::cauchy_stress(int i, const Mat3 &F) const

@@ -58,6 +58,10 @@ class PairTLSPH : public Pair {
   bool deformation(int i, TLSPH::Mat3 &F) const;    // F of particle i now (Eq. 8); det F > 0
   TLSPH::Mat3 cauchy_stress(int i, const TLSPH::Mat3 &F) const;    // Eq. 19
   double hourglass_error(int i, const TLSPH::Mat3 &F) const;       // Eq. 16-17
+  // weights of the linear extrapolation of particle i's partners to the point at reference
+  // offset d from i: x_i + F_i d = sum_k w_k x_k, k = i (first entry) and its partners
+  void extrapolation_weights(int i, const TLSPH::Vec3 &d,
+                             std::vector<std::pair<int, double>> &w) const;
   void build_partners(const std::vector<char> *only = nullptr);    // Eq. 6-7
   // SPH volume fraction at i, sum_j V_j W(|x_ij|, h_i) over i and the TLSPH particles in
   // its neighbour list, with V_j = vol[j * stride] and h_i = skr V_i^(1/dim) (so that a

@@ -27,10 +27,10 @@ def history(path):
     return np.loadtxt(path, comments="#")
 
 
-def rebound_script(v, damping, steps):
+def rebound_script(v, damping, steps, die=""):
     return header(box="-2 6 -2 6 -2 6", region="0 3 0 3 0 3") + f"""
 displace_atoms all move 0 0 0.6 units box
-fix die all tlsph/die plane.stl stiffness {EC} damping {damping}
+fix die all tlsph/die plane.stl stiffness {EC} damping {damping} {die}
 velocity all set 0 0 -{v}
 fix int all tlsph/integrate cfl 0.3
 compute e all tlsph/energy
@@ -41,10 +41,11 @@ run {steps}
 
 # measured: |contact - stored| 1.1e-4 and 1.3e-3 of the kinetic energy; billet + stored
 # 7e-5 and 2.9e-3 (at 200 m/s the billet's own tally drifts 2.6e-3 over the impact)
-@pytest.mark.parametrize("v,tol", [(5.0, 5e-4), (200.0, 5e-3)])
-def test_conservative_contact_energy_is_the_stored_energy(tmp_path, v, tol):
+@pytest.mark.parametrize("v,tol,die", [(5.0, 5e-4, ""), (200.0, 5e-3, ""),
+                                       (5.0, 5e-4, "surface yes")])
+def test_conservative_contact_energy_is_the_stored_energy(tmp_path, v, tol, die):
     stlgen.write_ascii(tmp_path / "plane.stl", stlgen.plane())
-    lmp(rebound_script(v, 0.0, 3000 if v < 50 else 600), tmp_path)
+    lmp(rebound_script(v, 0.0, 3000 if v < 50 else 600, die), tmp_path)
     h = history(tmp_path / "hist.txt")
     e, w, pen, ec, es, ef = h[:, 1:].T
     e0 = e[0]
@@ -68,11 +69,12 @@ def test_damped_contact_dissipates(tmp_path):
     assert np.abs(e + ec - e0).max() < 2e-3 * e0, np.abs(e + ec - e0).max() / e0
 
 
-PRESS = header(box="-4 12 -4 12 -2 8", region="0 5 0 5 0 3",
-               coeff=STEEL + " skr 2.01 strength j2 0.5 0.002 viscosity 0.6 0 hourglass 10") + f"""
+def press_script(die):
+    return header(box="-4 12 -4 12 -2 8", region="0 5 0 5 0 3",
+                  coeff=STEEL + " skr 2.01 strength j2 0.5 0.002 viscosity 0.6 0 hourglass 10") + f"""
 displace_atoms all move 0 0 0.5 units box
-fix low all tlsph/die plane.stl translate 2 2 0 stiffness {EC} damping 0.5 friction 0.3
-fix top all tlsph/die plane.stl translate 2 2 4 stiffness {EC} damping 0.5 friction 0.3 &
+fix low all tlsph/die plane.stl translate 2 2 0 stiffness {EC} damping 0.5 friction 0.3 {die}
+fix top all tlsph/die plane.stl translate 2 2 4 stiffness {EC} damping 0.5 friction 0.3 {die} &
     velocity 3 0 -8
 fix int all tlsph/integrate cfl 0.3
 compute e all tlsph/energy
@@ -85,13 +87,15 @@ run 1500
 """
 
 
-def test_press_and_shear_energy_balance_on_1_and_2_ranks(tmp_path):
+# the surface loads (surface yes) reach ghost partners: their shares go to the owners
+@pytest.mark.parametrize("die", ["", "surface yes"])
+def test_press_and_shear_energy_balance_on_1_and_2_ranks(tmp_path, die):
     res = {}
     for n in (1, 2):
         d = tmp_path / f"np{n}"
         d.mkdir()
         stlgen.write_ascii(d / "plane.stl", stlgen.plane(half=10.0, n=4))
-        lmp(PRESS, d, np_ranks=n)
+        lmp(press_script(die), d, np_ranks=n)
         res[n] = history(d / "hist.txt")
     h = res[1]
     e, w, ec, es, ef = h[:, 1:].T

@@ -7,9 +7,12 @@ cylinder barrels. A0 = particles per layer x l0^2, h = die gap.
 
 Viscosity and hourglass control are off: at 20 m/s artificial viscosity would add about
 rho q1 c0 h eps-dot to the flow stress, which is not what these oracles measure.
-The frictionless case uses a tall cylinder (h0 = 2 D0): the first particle layer at each
-die deforms less than the rest in pair tlsph (a surface-layer effect that shrinks with the
-resolution), which acts like friction and grows with D/h.
+The frictionless case uses a tall cylinder (h0 = 2 D0): loaded at its centres, the first
+particle layer at each die deforms less than the rest (it carries 0.72 of the interior's
+stress and stays elastic), which acts like friction and grows with D/h. Loaded at the
+particles' surface points (fix tlsph/die surface yes) every layer carries the same stress:
+the cylinder stays straight, the force is exact on average, and with friction it follows
+the slab estimate.
 """
 import numpy as np
 import pytest
@@ -21,7 +24,7 @@ L0 = 0.75
 SIGMA_Y, H = 0.5, 0.002
 
 
-def upset(tmp_path, radius, height, mu, stroke, steps, speed=20.0, method=""):
+def upset(tmp_path, radius, height, mu, stroke, steps, speed=20.0, method="", die=""):
     tmp_path.mkdir(parents=True, exist_ok=True)
     stlgen.write_binary(tmp_path / "plane.stl", stlgen.plane(half=20.0, n=4))
     script = f"""
@@ -40,8 +43,8 @@ mass 1 {7.7e-6 * L0 ** 3}
 pair_style tlsph
 pair_coeff 1 1 {STEEL} skr 2.01 strength j2 {SIGMA_Y} {H} {method}
 fix state all tlsph/state
-fix low all tlsph/die plane.stl stiffness 80 damping 0.5 friction {mu}
-fix top all tlsph/die plane.stl translate 0 0 {height} stiffness 80 damping 0.5 friction {mu} &
+fix low all tlsph/die plane.stl stiffness 80 damping 0.5 friction {mu} {die}
+fix top all tlsph/die plane.stl translate 0 0 {height} stiffness 80 damping 0.5 friction {mu} {die} &
     velocity 0 0 -{speed} stroke {stroke}
 fix int all tlsph/integrate cfl 0.3
 variable h equal {height}+f_top[6]
@@ -49,8 +52,9 @@ variable F equal f_top[3]
 variable Fl equal -f_low[3]
 fix avg all ave/time 10 10 100 v_h v_F v_Fl
 fix p all print 100 "$(f_avg[1]:%.12g) $(f_avg[2]:%.12g) $(f_avg[3]:%.12g)" file force.txt screen no
+compute st all tlsph/stress
 run {steps}
-write_dump all custom final.dump id x y z modify format float %.15g
+write_dump all custom final.dump id x y z c_st[3] modify format float %.15g
 """
     run = lmp(script, tmp_path)
     n = int(next(l.split()[1] for l in run.out.splitlines() if l.startswith("Created")
@@ -121,3 +125,49 @@ def test_friction_raises_force_as_slab_estimate_and_barrels(tmp_path):
     # the friction cylinder barrels, markedly more than the frictionless one
     b_mu, b_0 = bulge(fr["dump"], fr["layers"]), bulge(f0["dump"], f0["layers"])
     assert b_mu > 0.5 * L0 and b_mu > 1.5 * b_0, (b_mu, b_0)
+
+
+def layer_means(d, layers, col):
+    order = np.argsort(d["z"])
+    per = len(order) // layers
+    return np.array([d[col][order[k * per:(k + 1) * per]].mean() for k in range(layers)])
+
+
+def test_surface_load_keeps_the_frictionless_cylinder_a_cylinder(tmp_path):
+    # loaded on its first particle layer alone, the billet is not in equilibrium with the
+    # die in a homogeneous compression (pair tlsph's forces for a uniform stress put 1.5
+    # of the face's load on the first layer and -0.5 on the second): the first layer
+    # unloads elastically, sticks to the die, and the cylinder barrels with no friction.
+    # Loaded at its surface points (surface yes) the cylinder stays straight and every
+    # layer carries the same axial stress.
+    res = {s: upset(tmp_path / s, radius=3.0, height=12.0, mu=0.0, stroke=2.6, steps=3500,
+                    die=f"surface {s}") for s in ("no", "yes")}
+    b = {s: bulge(r["dump"], r["layers"]) for s, r in res.items()}
+    szz = {s: layer_means(r["dump"], r["layers"], "c_st[3]") for s, r in res.items()}
+    err = {}
+    for s, r in res.items():
+        h, F, A0, h0 = r["h"], r["F"], r["A0"], r["h0"]
+        flow = (np.log(h0 / h) > 0.03) & (np.log(h0 / h) < 0.2)
+        err[s] = F[flow] / (flow_stress(h0, h[flow]) * A0 * h0 / h[flow]) - 1
+    assert b["no"] > 0.5 * L0 and abs(b["yes"]) < 0.1 * L0, b
+    # the lower die is at rest: its first layer against the mid-height layers
+    mid = {s: v[len(v) // 2 - 2:len(v) // 2 + 2].mean() for s, v in szz.items()}
+    assert szz["no"][0] / mid["no"] < 0.8    # measured 0.72 (the second layer 1.30)
+    assert np.abs(szz["yes"] / mid["yes"] - 1).max() < 0.05    # measured 0.976-1.004
+    # the force: the first layer's sticking puts it 3.0 % above the exact one on average
+    # (measured); at the surface points the mean error is -0.8 % and what is left is the
+    # ringing of the sudden 20 m/s start (+-2 % over a period of about 70 us)
+    mean = {s: e.mean() for s, e in err.items()}
+    assert mean["no"] > 0.02 and abs(mean["yes"]) < 0.015, mean
+    assert np.abs(err["yes"]).max() < 0.035, np.abs(err["yes"]).max()
+
+
+def test_surface_load_with_friction_follows_the_slab_estimate(tmp_path):
+    mu = 0.1
+    r = upset(tmp_path, radius=6.0, height=6.0, mu=mu, stroke=1.2, steps=1500, die="surface yes")
+    h, F, A0, h0 = r["h"], r["F"], r["A0"], r["h0"]
+    flow = (np.log(h0 / h) > 0.05) & (np.log(h0 / h) < 0.18)
+    A = A0 * h0 / h
+    slab = flow_stress(h0, h) * A * (1 + mu * np.sqrt(4 * A / np.pi) / (3 * h))
+    ratio = F[flow] / slab[flow]
+    assert flow.sum() >= 8 and np.abs(ratio - 1).max() < 0.05, ratio    # measured -0.013 to -0.021
