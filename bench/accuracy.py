@@ -331,7 +331,10 @@ class Upset(Scene):
         "keeps q1 but removes its overstress in this isochoric flow (the error of q1 0); the "
         "elastic hourglass form (hgform=elastic) at Hg 10 resists the flow and raises the "
         "force; the forging examples' lowdiss settings (switch, Hg 1 elastic, up 0.25) sit between "
-        "(doc/credibility.md).")
+        "(doc/credibility.md). The surface-layer floor is the dies' load on the first particle "
+        "layer alone: with the load at the particles' surface points (surf=1, fix tlsph/die "
+        "surface yes) the cylinder stays straight, the mean error is below 1 % and what is "
+        "left in the worst window is the ringing of the sudden start.")
 
     def script(self, code, p, rundir):
         stlgen.write_binary(rundir / "plane.stl", stlgen.plane(half=20.0, n=4))

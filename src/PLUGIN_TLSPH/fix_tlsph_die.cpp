@@ -12,17 +12,17 @@
      damping  f_k -= 2 zeta sqrt(m_i k_k) (v_rel . n_k), f_k >= 0
      friction incremental tangential spring h (Cundall-Strack) with k_t = sum k_k,
               |h| <= min(mu |F_n|, m_f k A_i), A_i = V0^(2/3)
-   With 'surface yes' the nearest contact acts at the particle's surface point
-   x_s = x_i + F_i d instead of its centre: a = R min(s, 1), s = |F_c^T n| (F_c = F_i F_r,
-   F_r the F of the last reset), the half thickness along n of the particle's initial
-   sphere; d = -(a / s^2) F_r F_c^T n, so that n . F_i d = -a; delta = a - d_k. The force
-   is spread over i and its partners with the weights w of that extrapolation,
-   x_s = sum w_j x_j (sum w_j = 1), which on a flat face are the gradient of delta (a
-   conservative load). For a uniform stress these are the nodal forces of the discrete
-   surface integral that pair tlsph's forces imply (on a flat face 1.5 on the first
-   particle layer and -0.5 on the second): a homogeneous compression is then in
-   equilibrium with the die, which a load on the first layer alone is not (that layer
-   unloads elastically and sticks).
+   With 'surface yes' each contact acts at the particle's surface point x_s = x_i + F_i d
+   instead of its centre: a = R min(s, 1), s = |F_c^T n_f| (n_f the face normal,
+   F_c = F_i F_r, F_r the F of the last reset), the half thickness across the face of the
+   particle's initial sphere; d = -(a / s^2) F_r F_c^T n_f, so that n_f . F_i d = -a;
+   delta = a - d_k. With the weights w of that extrapolation, x_s = sum w_j x_j
+   (sum w_j = 1), the force is the gradient of U(delta): f w_j n_f on each partner j,
+   f (n - (1 - w_i) n_f) on i (a conservative load, also at edges and vertices). For a
+   uniform stress these are the nodal forces of the discrete surface integral that pair
+   tlsph's forces imply (on a flat face 1.5 on the first particle layer and -0.5 on the
+   second): a homogeneous compression is then in equilibrium with the die, which a load
+   on the first layer alone is not (that layer unloads elastically and sticks).
    Energy: the die does work W = sum (F_n + F_n+1)/2 . dD on the particles; the
    contact forces do sum (F_n + F_n+1)/2 . dx_i on them; the difference is the energy the
    contact takes up (stored penalty energy U = sum U(delta_k), normal damping, friction),
@@ -427,8 +427,10 @@ void FixTLSPHDie::find_contacts(const Vec3 &p, double R)
     const Vec3 d = p - cp;
     const double dist = d.norm();
     if (!(dist < R)) return;
-    const Vec3 n = dist > 1.0e-12 * R ? Vec3(d / dist) : (t.b - t.a).cross(t.c - t.a).normalized();
-    cand.push_back({cp, n, dist, t.id});
+    Vec3 nf = (t.b - t.a).cross(t.c - t.a).normalized();
+    const Vec3 n = dist > 1.0e-12 * R ? Vec3(d / dist) : nf;
+    if (nf.dot(n) < 0.0) nf = -nf;
+    cand.push_back({cp, n, dist, t.id, nf});
   });
   std::sort(cand.begin(), cand.end(), [](const Contact &u, const Contact &v) {
     return u.dist < v.dist || (u.dist == v.dist && u.face < v.face);
@@ -457,37 +459,42 @@ void FixTLSPHDie::contact(int i)
   const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
   const bool tally = !update->setupflag;
   vsurf = vi;
-  Vec3 Fn = Vec3::Zero(), Fcentre = Vec3::Zero();    // all normal forces, those at the centre
+  Vec3 Fn = Vec3::Zero();
   double kn_sum = 0.0;
   bool touching = false;
   for (const Contact &c : accepted) {
     double delta = R - c.dist;
     Vec3 vrel = vi - vel;
-    const bool here = spread && !touching;    // the nearest contact acts at the surface
-    if (here) {    // the surface point: delta, its velocity, the weights of its force
-      // the particle's half thickness along n, a = R |F_c^T n| (F_c = F F_reset, its
-      // initial sphere deformed; at most R), and the offset d (since the last reset) to
-      // that point, d = F_reset (-R N0) with N0 = F_c^T n / |F_c^T n| the face normal in
-      // the initial frame: then delta = a - dist is a function of the positions and
-      // w_j f n its gradient
-      const Vec3 FcTn = (F * Freset).transpose() * c.n;
+    double vn = vrel.dot(c.n);    // rate of the overlap, -d delta/dt
+    if (spread) {    // the surface point: delta, its velocity, the weights of its force
+      // the particle's half thickness across the face, a = R |F_c^T n_f| (F_c = F F_reset:
+      // its initial sphere deformed; at most R), and the offset d (since the last reset)
+      // to that point, d = F_reset (-R N0), N0 = F_c^T n_f / |F_c^T n_f| the face normal
+      // in the initial frame: delta = a - dist, a function of the positions whose
+      // gradient gives the forces below (on partner j f w_j n_f, on i f (n - (1 - w_i) n_f))
+      const Vec3 FcTn = (F * Freset).transpose() * c.nf;
       const double s = FcTn.norm(), a = R * std::min(s, 1.0);
       delta = a - c.dist;
       if (!(delta > 0.0)) continue;
-      const Vec3 d = (-a / (s * s)) * (Freset * FcTn);    // n . F d = -a
+      const Vec3 d = (-a / (s * s)) * (Freset * FcTn);    // n_f . F d = -a
       pair->extrapolation_weights(i, d, wts);
       limit_weights(wts);
-      vrel = point_velocity(wts) - vel;
+      const Vec3 vs = point_velocity(wts);
+      vn += c.nf.dot(vs - vi);
+      vrel = vs - vel;
     }
     const double kn = hertz_stiffness(Ec, R, delta);
-    const double f = hertz_force(Ec, R, delta, damping, m, vrel.dot(c.n));
-    if (!touching) vsurf = vrel + vel;    // the nearest contact carries the friction
+    const double f = hertz_force(Ec, R, delta, damping, m, vn);
+    if (!touching) {    // the nearest contact carries the friction
+      vsurf = vrel + vel;
+      if (spread) wfirst = wts;
+    }
     touching = true;
     Fn += f * c.n;
-    if (here)
-      apply(wts, f * c.n);
-    else
-      Fcentre += f * c.n;
+    if (spread) {
+      apply(wts, f * c.nf);
+      for (int k = 0; k < 3; k++) fload[3 * i + k] += f * (c.n[k] - c.nf[k]);
+    }
     kn_sum += kn;
     estored += hertz_energy(Ec, R, delta);
     if (tally) face_fn[c.face] += f;
@@ -503,9 +510,10 @@ void FixTLSPHDie::contact(int i)
   for (const Contact &c : cand) face_touched[c.face] = 1.0;
   const Vec3 Ft = friction(pa + HIST, Fn, kn_sum, vsurf - vel, m, i);
   const Vec3 Fc = Fn + Ft;
-  const Vec3 Fi = spread ? Fcentre : Vec3(Fcentre + Ft);
-  if (spread) apply(wts, Ft);
-  for (int k = 0; k < 3; k++) atom->f[i][k] += Fi[k];
+  if (spread)
+    apply(wfirst, Ft);
+  else
+    for (int k = 0; k < 3; k++) atom->f[i][k] += Fc[k];
   for (int k = 0; k < 3; k++) {
     pa[FX + k] = Fc[k];
     fsum[k] += Fc[k];
@@ -873,5 +881,7 @@ double FixTLSPHDie::memory_usage()
   bytes += (double) mesh.faces.size() * (4 * sizeof(double) + sizeof(mesh.faces[0]));
   bytes += (double) mesh.vertices.size() * sizeof(Vec3);
   bytes += (double) index.triangles().size() * sizeof(TLSPH::TriangleIndex::Triangle) * 2;
+  bytes += (double) fload.capacity() * sizeof(double);
+  bytes += (double) (wts.capacity() + wfirst.capacity()) * sizeof(wts[0]);
   return bytes;
 }

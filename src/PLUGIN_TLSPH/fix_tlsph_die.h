@@ -52,9 +52,10 @@ class FixTLSPHDie : public Fix {
     int ivar = -1;
   };
   struct Contact {      // one particle-face contact
-    TLSPH::Vec3 cp, n;
+    TLSPH::Vec3 cp, n;  // closest point on the face, unit vector from it to the particle
     double dist;
     int face;
+    TLSPH::Vec3 nf;     // the face's normal, on the particle's side
   };
 
   // geometry: the placed mesh (die frame = lab frame at zero displacement)
@@ -79,7 +80,7 @@ class FixTLSPHDie : public Fix {
   bool surface_load;
   class PairTLSPH *pair;
   std::vector<double> fload;    // those forces on local and ghost atoms, this step
-  std::vector<std::pair<int, double>> wts;    // the nearest contact's weights
+  std::vector<std::pair<int, double>> wts, wfirst;    // a contact's, the nearest one's weights
   TLSPH::Vec3 vsurf;    // velocity of particle i's (first) contact point, this step
 
   // per-atom and per-face data
