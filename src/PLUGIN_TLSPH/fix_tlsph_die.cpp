@@ -13,12 +13,12 @@
      friction incremental tangential spring h (Cundall-Strack) with k_t = sum k_k,
               |h| <= min(mu |F_n|, m_f k A_i), A_i = V0^(2/3)
    With 'surface yes' each contact acts at the particle's surface point x_s = x_i + F_i d
-   instead of its centre: a = R min(s, 1), s = |F_c^T n_f| (n_f the face normal,
-   F_c = F_i F_r, F_r the F of the last reset), the half thickness across the face of the
+   instead of its centre: a = R min(s, 1), s = |F_c^T n_f| (n_f the die's normal at the
+   contact point, smoothed over the facets; F_c = F_i F_r, F_r the F of the last reset), the half thickness across the face of the
    particle's initial sphere; d = -(a / s^2) F_r F_c^T n_f, so that n_f . F_i d = -a;
    delta = a - d_k. With the weights w of that extrapolation, x_s = sum w_j x_j
    (sum w_j = 1), the force is the gradient of U(delta): f w_j n_f on each partner j,
-   f (n - (1 - w_i) n_f) on i (a conservative load, also at edges and vertices). For a
+   f (n - (1 - w_i) n_f) on i (a conservative load on a flat face). For a
    uniform stress these are the nodal forces of the discrete surface integral that pair
    tlsph's forces imply (on a flat face 1.5 on the first particle layer and -0.5 on the
    second): a homogeneous compression is then in equilibrium with the die, which a load
@@ -65,7 +65,8 @@ using TLSPH::hertz_force;
 using TLSPH::hertz_stiffness;
 
 static constexpr int RESTART_VERSION = 3;
-static constexpr double W2_MAX = 3.0;    // largest sum of squared surface-load weights
+static constexpr double W2_MAX = 3.0;
+static constexpr double COS_CREASE = 0.7071067811865476;    // cos 45 deg: an edge of the die    // largest sum of squared surface-load weights
 static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
 
 FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
@@ -274,6 +275,24 @@ void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const 
     face_area[f] = 0.5 * (b - a).cross(c - a).norm();
     area_total += face_area[f];
   }
+  // corner normals: faces at a vertex whose normals are within CREASE of each other
+  std::vector<Vec3> fnorm(nf);
+  std::vector<std::vector<int>> at_vertex(mesh.vertices.size());
+  for (int f = 0; f < nf; f++) {
+    const auto &t = mesh.faces[f];
+    fnorm[f] = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                   .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                   .normalized();
+    for (int k = 0; k < 3; k++) at_vertex[t[k]].push_back(f);
+  }
+  corner_normal.resize(nf);
+  for (int f = 0; f < nf; f++)
+    for (int k = 0; k < 3; k++) {
+      Vec3 sum = Vec3::Zero();
+      for (int g : at_vertex[mesh.faces[f][k]])
+        if (fnorm[g].dot(fnorm[f]) > COS_CREASE) sum += face_area[g] * fnorm[g];
+      corner_normal[f][k] = sum.normalized();
+    }
   face_fn.assign(nf, 0.0);
   face_touched.assign(nf, 0.0);
   face_pen.assign(nf, 0.0);
@@ -427,9 +446,11 @@ void FixTLSPHDie::find_contacts(const Vec3 &p, double R)
     const Vec3 d = p - cp;
     const double dist = d.norm();
     if (!(dist < R)) return;
-    Vec3 nf = (t.b - t.a).cross(t.c - t.a).normalized();
-    const Vec3 n = dist > 1.0e-12 * R ? Vec3(d / dist) : nf;
-    if (nf.dot(n) < 0.0) nf = -nf;
+    const Vec3 fn = (t.b - t.a).cross(t.c - t.a).normalized();
+    const Vec3 n = dist > 1.0e-12 * R ? Vec3(d / dist) : fn;
+    Vec3 nf = fn;
+    if (surface_load) nf = smooth_normal(t, cp);
+    if (fn.dot(n) < 0.0) nf = -nf;
     cand.push_back({cp, n, dist, t.id, nf});
   });
   std::sort(cand.begin(), cand.end(), [](const Contact &u, const Contact &v) {
@@ -442,6 +463,18 @@ void FixTLSPHDie::find_contacts(const Vec3 &p, double R)
       if (a.n.dot(c.cp - a.cp) <= tol || a.n.dot(c.n) > COS_SAME_FACE) keep = false;
     if (keep) accepted.push_back(c);
   }
+}
+
+// the die's normal at the point cp of triangle t: the corner normals interpolated with
+// cp's barycentric coordinates (continuous across the edges of a smooth surface)
+Vec3 FixTLSPHDie::smooth_normal(const TLSPH::TriangleIndex::Triangle &t, const Vec3 &cp) const
+{
+  const Vec3 e0 = t.b - t.a, e1 = t.c - t.a, ep = cp - t.a;
+  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1);
+  const double dp0 = ep.dot(e0), dp1 = ep.dot(e1), den = d00 * d11 - d01 * d01;
+  const double v = (d11 * dp0 - d01 * dp1) / den, w = (d00 * dp1 - d01 * dp0) / den;
+  const auto &cn = corner_normal[t.id];
+  return ((1.0 - v - w) * cn[0] + v * cn[1] + w * cn[2]).normalized();
 }
 
 // contact force on owned particle i: normal law per face, friction on the resultant
@@ -882,6 +915,7 @@ double FixTLSPHDie::memory_usage()
   bytes += (double) mesh.vertices.size() * sizeof(Vec3);
   bytes += (double) index.triangles().size() * sizeof(TLSPH::TriangleIndex::Triangle) * 2;
   bytes += (double) fload.capacity() * sizeof(double);
+  bytes += (double) corner_normal.size() * sizeof(corner_normal[0]);
   bytes += (double) (wts.capacity() + wfirst.capacity()) * sizeof(wts[0]);
   return bytes;
 }

@@ -11,6 +11,7 @@
 #include "fix.h"
 #include "tlsph_stl.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -55,13 +56,16 @@ class FixTLSPHDie : public Fix {
     TLSPH::Vec3 cp, n;  // closest point on the face, unit vector from it to the particle
     double dist;
     int face;
-    TLSPH::Vec3 nf;     // the face's normal, on the particle's side
+    TLSPH::Vec3 nf;     // the die's smoothed normal at cp, on the particle's side
   };
 
   // geometry: the placed mesh (die frame = lab frame at zero displacement)
   std::string file;
   TLSPH::Mesh mesh;
   std::vector<double> face_area;
+  // per face, its normal at each corner: the area-weighted mean of the normals of the
+  // faces at that vertex within CREASE of its own (a smooth die surface for surface yes)
+  std::vector<std::array<TLSPH::Vec3, 3>> corner_normal;
   double area_total;
   TLSPH::TriangleIndex index;           // this rank's triangles, die frame
   TLSPH::Vec3 index_lo, index_hi;       // die-frame box whose triangles the index holds
@@ -109,6 +113,7 @@ class FixTLSPHDie : public Fix {
   double contact_radius(int) const;
   void update_index();
   void find_contacts(const TLSPH::Vec3 &, double);
+  TLSPH::Vec3 smooth_normal(const TLSPH::TriangleIndex::Triangle &, const TLSPH::Vec3 &) const;
   void contact(int);
   void apply(const std::vector<std::pair<int, double>> &, const TLSPH::Vec3 &);
   void limit_weights(std::vector<std::pair<int, double>> &) const;

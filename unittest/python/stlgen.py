@@ -20,6 +20,18 @@ def plane(half=20.0, n=2, z=0.0):
     return np.array(tris, dtype=float)
 
 
+def cylinder(radius, half_length, segments, x0=0.0, z0=0.0):
+    """Upper half of a faceted cylinder along y (axis at x0, z0), outward normals."""
+    a = np.linspace(0.0, np.pi, segments + 1)
+    pts = np.c_[x0 + radius * np.cos(a), z0 + radius * np.sin(a)]
+    tris = []
+    for (x1, z1), (x2, z2) in zip(pts[:-1], pts[1:]):
+        p, q = (x1, -half_length, z1), (x2, -half_length, z2)
+        r, t = (x2, half_length, z2), (x1, half_length, z1)
+        tris += [(p, t, r), (p, r, q)]
+    return np.array(tris, dtype=float)
+
+
 def normals(tris):
     n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
     length = np.linalg.norm(n, axis=1, keepdims=True)

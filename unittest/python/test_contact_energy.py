@@ -58,6 +58,22 @@ def test_conservative_contact_energy_is_the_stored_energy(tmp_path, v, tol, die)
     assert es[-1] == 0 and abs(ec[-1]) < tol * e0    # rebounded: nothing left in the contact
 
 
+# a faceted cylinder (24 facets of 7.5 degrees over its upper half, radius 4) under the
+# block: the surface load's reach follows the die normal smoothed across the facets'
+# edges, whose turning the forces leave out (measured |contact - stored|: 6e-5 of the
+# kinetic energy at the centres, 4.7e-4 at the surface points)
+@pytest.mark.parametrize("die", ["", "surface yes"])
+def test_rebound_on_faceted_cylinder_conserves_energy(tmp_path, die):
+    stlgen.write_ascii(tmp_path / "plane.stl", stlgen.cylinder(4.0, 6.0, 24, x0=1.5, z0=-4.0))
+    lmp(rebound_script(5.0, 0.0, 3000, die), tmp_path)
+    h = history(tmp_path / "hist.txt")
+    e, w, pen, ec, es, ef = h[:, 1:].T
+    e0 = e[0]
+    assert es.max() > 0.2 * e0    # the contact held a good part of the energy
+    assert np.abs(ec - es).max() < 1e-3 * e0, np.abs(ec - es).max() / e0
+    assert np.abs(e + es - e0).max() < 2e-3 * e0, np.abs(e + es - e0).max() / e0
+
+
 def test_damped_contact_dissipates(tmp_path):
     stlgen.write_ascii(tmp_path / "plane.stl", stlgen.plane())
     lmp(rebound_script(5.0, 0.5, 3000), tmp_path)
