@@ -303,15 +303,16 @@ class Upset(Scene):
                  up=[0.0, 0.3, 0.5, 1.0], Ec=[40.0, 80.0, 160.0, 320.0],
                  speed=[5.0, 10.0, 20.0, 40.0, 80.0], vsw=[0, 1], hgform=["switch", "elastic"],
                  kc=[0.0, 0.3, 1.0], surf=[0, 1])
-    combos = [("q1=0 surf=1", dict(q1=0.0, surf=1)), ("consistent surf=1", dict(CONSISTENT, surf=1)),
-              ("lowdiss surf=1", dict(LOWDISS, surf=1)),
-              ("consistent surf=1 l0=0.5", dict(CONSISTENT, surf=1, l0=0.5)),("q1=0", dict(q1=0.0)), ("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)),
+    combos = [("q1=0", dict(q1=0.0)), ("q1=0 Hg=0", dict(q1=0.0, Hg=0.0)),
               ("lowdiss", dict(LOWDISS)),
               ("lowdiss l0=0.5", dict(LOWDISS, l0=0.5)),
               ("consistent", dict(CONSISTENT)), ("consistent l0=0.5", dict(CONSISTENT, l0=0.5)),
               ("q1=0 l0=0.5", dict(q1=0.0, l0=0.5)), ("q1=0 speed=40", dict(q1=0.0, speed=40.0)),
               ("q1=0 l0=0.5 speed=40", dict(q1=0.0, l0=0.5, speed=40.0)),
-              ("q1=0 l0=0.375", dict(q1=0.0, l0=0.375))]
+              ("q1=0 l0=0.375", dict(q1=0.0, l0=0.375)),
+              ("q1=0 surf=1", dict(q1=0.0, surf=1)), ("lowdiss surf=1", dict(LOWDISS, surf=1)),
+              ("consistent surf=1", dict(CONSISTENT, surf=1)),
+              ("consistent surf=1 l0=0.5", dict(CONSISTENT, surf=1, l0=0.5))]
     reading = (
         "For a forging engineer this is the scene that matters: the press force. Two knobs "
         "dominate. Artificial viscosity (Table 4's q1 0.6) adds a viscous stress proportional "

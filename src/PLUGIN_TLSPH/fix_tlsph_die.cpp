@@ -14,8 +14,9 @@
               |h| <= min(mu |F_n|, m_f k A_i), A_i = V0^(2/3)
    With 'surface yes' each contact acts at the particle's surface point x_s = x_i + F_i d
    instead of its centre: a = R min(s, 1), s = |F_c^T n_f| (n_f the die's normal at the
-   contact point, smoothed over the facets; F_c = F_i F_r, F_r the F of the last reset), the half thickness across the face of the
-   particle's initial sphere; d = -(a / s^2) F_r F_c^T n_f, so that n_f . F_i d = -a;
+   contact point, smoothed over the facets; F_c = F_i F_r, F_r the F of the last reset),
+   the half thickness across the face of the particle's initial sphere;
+   d = -(a / s^2) F_r F_c^T n_f, so that n_f . F_i d = -a;
    delta = a - d_k. With the weights w of that extrapolation, x_s = sum w_j x_j
    (sum w_j = 1), the force is the gradient of U(delta): f w_j n_f on each partner j,
    f (n - (1 - w_i) n_f) on i (a conservative load on a flat face). For a
@@ -65,8 +66,8 @@ using TLSPH::hertz_force;
 using TLSPH::hertz_stiffness;
 
 static constexpr int RESTART_VERSION = 3;
-static constexpr double W2_MAX = 3.0;
-static constexpr double COS_CREASE = 0.7071067811865476;    // cos 45 deg: an edge of the die    // largest sum of squared surface-load weights
+static constexpr double W2_MAX = 3.0;    // largest sum of squared surface-load weights
+static constexpr double COS_CREASE = 0.7071067811865476;    // cos 45 deg: an edge of the die
 static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
 
 FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
@@ -275,7 +276,28 @@ void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const 
     face_area[f] = 0.5 * (b - a).cross(c - a).norm();
     area_total += face_area[f];
   }
-  // corner normals: faces at a vertex whose normals are within CREASE of each other
+  if (surface_load) smooth_normals();
+  face_fn.assign(nf, 0.0);
+  face_touched.assign(nf, 0.0);
+  face_pen.assign(nf, 0.0);
+
+  if (comm->me == 0) {
+    utils::logmesg(lmp,
+                   "fix tlsph/die {}: '{}' ({} STL), {} faces, {} vertices, area {:.6g}, "
+                   "placed box ({:.6g} {:.6g} {:.6g}) - ({:.6g} {:.6g} {:.6g})\n",
+                   id, file, mesh.binary ? "binary" : "ASCII", nf, sizes[0], area_total, lo[0],
+                   lo[1], lo[2], hi[0], hi[1], hi[2]);
+    if (mesh.ndegenerate > 0)
+      error->warning(FLERR, "Fix tlsph/die {}: {} degenerate facets in '{}' skipped", id,
+                     mesh.ndegenerate, file);
+  }
+}
+
+// corner normals of every face: at each vertex, the area-weighted mean of the normals of
+// the faces there within CREASE of the face's own (what surface yes interpolates)
+void FixTLSPHDie::smooth_normals()
+{
+  const int nf = mesh.faces.size();
   std::vector<Vec3> fnorm(nf);
   std::vector<std::vector<int>> at_vertex(mesh.vertices.size());
   for (int f = 0; f < nf; f++) {
@@ -293,20 +315,6 @@ void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const 
         if (fnorm[g].dot(fnorm[f]) > COS_CREASE) sum += face_area[g] * fnorm[g];
       corner_normal[f][k] = sum.normalized();
     }
-  face_fn.assign(nf, 0.0);
-  face_touched.assign(nf, 0.0);
-  face_pen.assign(nf, 0.0);
-
-  if (comm->me == 0) {
-    utils::logmesg(lmp,
-                   "fix tlsph/die {}: '{}' ({} STL), {} faces, {} vertices, area {:.6g}, "
-                   "placed box ({:.6g} {:.6g} {:.6g}) - ({:.6g} {:.6g} {:.6g})\n",
-                   id, file, mesh.binary ? "binary" : "ASCII", nf, sizes[0], area_total, lo[0],
-                   lo[1], lo[2], hi[0], hi[1], hi[2]);
-    if (mesh.ndegenerate > 0)
-      error->warning(FLERR, "Fix tlsph/die {}: {} degenerate facets in '{}' skipped", id,
-                     mesh.ndegenerate, file);
-  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -446,11 +454,12 @@ void FixTLSPHDie::find_contacts(const Vec3 &p, double R)
     const Vec3 d = p - cp;
     const double dist = d.norm();
     if (!(dist < R)) return;
-    const Vec3 fn = (t.b - t.a).cross(t.c - t.a).normalized();
-    const Vec3 n = dist > 1.0e-12 * R ? Vec3(d / dist) : fn;
-    Vec3 nf = fn;
-    if (surface_load) nf = smooth_normal(t, cp);
-    if (fn.dot(n) < 0.0) nf = -nf;
+    const Vec3 n = dist > 1.0e-12 * R ? Vec3(d / dist) : (t.b - t.a).cross(t.c - t.a).normalized();
+    Vec3 nf = n;    // used by the surface load only
+    if (surface_load) {
+      nf = smooth_normal(t, cp);
+      if ((t.b - t.a).cross(t.c - t.a).dot(n) < 0.0) nf = -nf;
+    }
     cand.push_back({cp, n, dist, t.id, nf});
   });
   std::sort(cand.begin(), cand.end(), [](const Contact &u, const Contact &v) {

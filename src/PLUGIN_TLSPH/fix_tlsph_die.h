@@ -113,6 +113,7 @@ class FixTLSPHDie : public Fix {
   double contact_radius(int) const;
   void update_index();
   void find_contacts(const TLSPH::Vec3 &, double);
+  void smooth_normals();
   TLSPH::Vec3 smooth_normal(const TLSPH::TriangleIndex::Triangle &, const TLSPH::Vec3 &) const;
   void contact(int);
   void apply(const std::vector<std::pair<int, double>> &, const TLSPH::Vec3 &);
