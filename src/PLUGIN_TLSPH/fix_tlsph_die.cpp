@@ -221,6 +221,13 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
         error->all(FLERR, "Fix tlsph/die surface must be yes or no, got '{}'", word);
       surface_load = word == "yes";
       iarg += 2;
+    } else if (key == "oriented") {
+      need(iarg, 1, "oriented");
+      const std::string word = arg[iarg + 1];
+      if (word != "yes" && word != "no")
+        error->all(FLERR, "Fix tlsph/die oriented must be yes or no, got '{}'", word);
+      oriented = word == "yes";
+      iarg += 2;
     } else if (key == "vtp") {
       need(iarg, 2, "vtp");
       const bigint every = TLSPH::arg_integer(lmp, "fix tlsph/die", "vtp", arg[iarg + 1]);
@@ -233,7 +240,7 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
       error->all(FLERR,
                  "Unknown fix tlsph/die keyword '{}'; expected scale, rotate, translate, "
                  "velocity, move, stroke, stiffness, hertz, radius, damping, friction, "
-                 "friction_factor, shear_yield, surface or vtp",
+                 "friction_factor, shear_yield, surface, oriented or vtp",
                  key);
   }
   if (Ec <= 0.0) error->all(FLERR, "Fix tlsph/die needs the contact stiffness: stiffness E_c");
@@ -297,7 +304,7 @@ void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const 
     face_area[f] = 0.5 * (b - a).cross(c - a).norm();
     area_total += face_area[f];
   }
-  if (surface_load) smooth_normals();
+  if (surface_load || oriented) analyse_mesh();
   face_fn.assign(nf, 0.0);
   face_touched.assign(nf, 0.0);
   face_pen.assign(nf, 0.0);
@@ -314,50 +321,125 @@ void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const 
   }
 }
 
+// the mesh's faces around each vertex and across each edge: face_normal (right-hand
+// winding), and what surface yes and oriented yes need of them
+void FixTLSPHDie::analyse_mesh()
+{
+  const int nf = mesh.faces.size();
+  face_normal.resize(nf);
+  std::vector<std::vector<int>> at_vertex(mesh.vertices.size());
+  for (int f = 0; f < nf; f++) {
+    const auto &t = mesh.faces[f];
+    face_normal[f] = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                         .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                         .normalized();
+    for (int k = 0; k < 3; k++) at_vertex[t[k]].push_back(f);
+  }
+  // across[f][k]: the face on the other side of the edge opposite corner k, -1 where the
+  // edge has one face only or more than two (the mesh's boundary); flipped: faces that run
+  // a shared edge the same way, i.e. are wound against each other
+  std::vector<std::array<int, 3>> across(nf);
+  int flipped = 0;
+  for (int f = 0; f < nf; f++)
+    for (int k = 0; k < 3; k++) {
+      const int v1 = mesh.faces[f][(k + 1) % 3], v2 = mesh.faces[f][(k + 2) % 3];
+      int other = -1, count = 0;
+      for (int g : at_vertex[v1]) {
+        if (g == f) continue;
+        const auto &u = mesh.faces[g];
+        for (int m = 0; m < 3; m++)
+          if (u[m] == v2) {
+            other = g;
+            count++;
+            if (u[(m + 2) % 3] == v1) flipped++;    // g also runs v1 -> v2
+          }
+      }
+      across[f][k] = count == 1 ? other : -1;
+    }
+  if (surface_load) smooth_normals(at_vertex, across);
+  if (oriented) {
+    if (flipped > 0)
+      error->all(FLERR,
+                 "Fix tlsph/die {}: oriented yes needs facets wound one way (their normals "
+                 "out of the die), but {} shared edges of '{}' join facets wound against "
+                 "each other",
+                 id, flipped / 2, file);
+    side_normals(at_vertex, across);
+  }
+}
+
 // corner normals of every face: at each vertex, the area-weighted mean of the normals of
 // the faces there within CREASE of the face's own; and the creases: the edges whose faces
 // are further apart (or that have one face only), and the corners on them (what surface
 // yes interpolates, and where it takes the closest-point direction instead)
-void FixTLSPHDie::smooth_normals()
+void FixTLSPHDie::smooth_normals(const std::vector<std::vector<int>> &at_vertex,
+                                 const std::vector<std::array<int, 3>> &across)
 {
   const int nf = mesh.faces.size();
-  std::vector<Vec3> fnorm(nf);
-  std::vector<std::vector<int>> at_vertex(mesh.vertices.size());
-  for (int f = 0; f < nf; f++) {
-    const auto &t = mesh.faces[f];
-    fnorm[f] = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
-                   .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
-                   .normalized();
-    for (int k = 0; k < 3; k++) at_vertex[t[k]].push_back(f);
-  }
   corner_normal.resize(nf);
   crease.assign(nf, 0);
   std::vector<char> on_crease(mesh.vertices.size(), 0);
   for (int f = 0; f < nf; f++)
     for (int k = 0; k < 3; k++) {
-      const int v = mesh.faces[f][k];
       Vec3 sum = Vec3::Zero();
-      for (int g : at_vertex[v])
-        if (fnorm[g].dot(fnorm[f]) > COS_CREASE) sum += face_area[g] * fnorm[g];
+      for (int g : at_vertex[mesh.faces[f][k]])
+        if (face_normal[g].dot(face_normal[f]) > COS_CREASE) sum += face_area[g] * face_normal[g];
       corner_normal[f][k] = sum.normalized();
-      // the edge opposite corner k, from vertex v1 to v2: the other faces that hold both
-      const int v1 = mesh.faces[f][(k + 1) % 3], v2 = mesh.faces[f][(k + 2) % 3];
-      bool shared = false, sharp = false;
-      for (int g : at_vertex[v1]) {
-        if (g == f) continue;
-        const auto &u = mesh.faces[g];
-        if (u[0] != v2 && u[1] != v2 && u[2] != v2) continue;
-        shared = true;
-        if (fnorm[g].dot(fnorm[f]) <= COS_CREASE) sharp = true;
-      }
-      if (!shared || sharp) {
+      const int g = across[f][k];
+      if (g < 0 || face_normal[g].dot(face_normal[f]) <= COS_CREASE) {
         crease[f] |= 1 << k;
-        on_crease[v1] = on_crease[v2] = 1;
+        on_crease[mesh.faces[f][(k + 1) % 3]] = on_crease[mesh.faces[f][(k + 2) % 3]] = 1;
       }
     }
   for (int f = 0; f < nf; f++)
     for (int k = 0; k < 3; k++)
       if (on_crease[mesh.faces[f][k]]) crease[f] |= 8 << k;
+}
+
+// the normals that tell the die's outside from its inside at a closest point (Baerentzen
+// and Aanaes, IEEE TVCG 11, 2005): the face's own in its interior, the mean of the two
+// faces' on an edge, the faces' angle-weighted mean at a vertex. Zero on the mesh's
+// boundary, where the die has no inside.
+void FixTLSPHDie::side_normals(const std::vector<std::vector<int>> &at_vertex,
+                               const std::vector<std::array<int, 3>> &across)
+{
+  const int nf = mesh.faces.size(), nv = mesh.vertices.size();
+  edge_side.resize(nf);
+  vertex_side.assign(nv, Vec3::Zero());
+  std::vector<char> boundary(nv, 0);
+  for (int f = 0; f < nf; f++)
+    for (int k = 0; k < 3; k++) {
+      const int g = across[f][k];
+      edge_side[f][k] = g < 0 ? Vec3::Zero() : Vec3(face_normal[f] + face_normal[g]);
+      if (g < 0) boundary[mesh.faces[f][(k + 1) % 3]] = boundary[mesh.faces[f][(k + 2) % 3]] = 1;
+    }
+  for (int v = 0; v < nv; v++) {
+    if (boundary[v]) continue;
+    for (int f : at_vertex[v]) {
+      const auto &t = mesh.faces[f];
+      const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+      const Vec3 e1 = mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[v];
+      const Vec3 e2 = mesh.vertices[t[(k + 2) % 3]] - mesh.vertices[v];
+      vertex_side[v] += std::atan2(e1.cross(e2).norm(), e1.dot(e2)) * face_normal[f];
+    }
+  }
+}
+
+// whether the point p, whose closest point on face f has the barycentric coordinates lam,
+// lies inside the die (oriented yes; never on the mesh's boundary)
+bool FixTLSPHDie::inside(int f, const double *lam, const Vec3 &d) const
+{
+  int nzero = 0, edge = 0, corner = 0;
+  for (int k = 0; k < 3; k++)
+    if (lam[k] == 0.0) {
+      nzero++;
+      edge = k;
+    } else
+      corner = k;
+  const Vec3 &side = nzero == 0 ? face_normal[f]
+      : nzero == 1              ? edge_side[f][edge]
+                                : vertex_side[mesh.faces[f][corner]];
+  return side.dot(d) < 0.0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -494,17 +576,26 @@ void FixTLSPHDie::find_contacts(const Vec3 &p, double R)
   cand.clear();
   accepted.clear();
   index.query(p, R, [&](const TLSPH::TriangleIndex::Triangle &t) {
-    const Vec3 cp = TLSPH::closest_point_on_triangle(p, t.a, t.b, t.c);
-    const Vec3 d = p - cp;
-    const double dist = d.norm();
-    if (!(dist < R)) return;
-    const Vec3 n = dist > 1.0e-12 * R ? Vec3(d / dist) : (t.b - t.a).cross(t.c - t.a).normalized();
-    const Vec3 nf = surface_load ? surface_normal(t, cp, n) : n;    // surface load only
-    cand.push_back({cp, n, dist, t.id, nf});
+    Contact c;
+    c.cp = TLSPH::closest_point_on_triangle(p, t.a, t.b, t.c, c.lam);
+    const Vec3 d = p - c.cp;
+    c.dist = c.gap = d.norm();
+    if (!(c.dist < R)) return;
+    c.n = c.dist > 1.0e-12 * R ? Vec3(d / c.dist) : (t.b - t.a).cross(t.c - t.a).normalized();
+    c.face = t.id;
+    cand.push_back(c);
   });
   std::sort(cand.begin(), cand.end(), [](const Contact &u, const Contact &v) {
     return u.dist < v.dist || (u.dist == v.dist && u.face < v.face);
   });
+  // the die's side is a property of the point, told at its closest point on the whole
+  // mesh (a further face's closest point on an edge can lie behind that edge from a point
+  // outside the die); a centre inside is pushed out the way it came in
+  if (oriented && !cand.empty() && inside(cand[0].face, cand[0].lam, p - cand[0].cp)) {
+    cand[0].n = -cand[0].n;
+    cand[0].gap = -cand[0].dist;
+  }
+  for (Contact &c : cand) c.nf = surface_load ? surface_normal(c.face, c.lam, c.n) : c.n;
   const double tol = 1.0e-9 * R;
   for (const Contact &c : cand) {
     bool keep = true;
@@ -514,32 +605,25 @@ void FixTLSPHDie::find_contacts(const Vec3 &p, double R)
   }
 }
 
-// the die's normal at the point cp of triangle t, seen from a particle in the direction n
-// from cp: on a crease (cp on a crease edge, or at a corner on one) n itself, which turns
+// the die's normal at the closest point (barycentric coordinates lam) of face f, on
+// the side the contact pushes to (n): on a crease (cp on a crease edge, or at a corner on one) n itself, which turns
 // continuously around a convex edge and is the same from the faces on either side; else
 // the corner normals interpolated with cp's barycentric coordinates (continuous across
 // the edges of a smooth surface), on the particle's side of the face
-Vec3 FixTLSPHDie::surface_normal(const TLSPH::TriangleIndex::Triangle &t, const Vec3 &cp,
-                                 const Vec3 &n) const
+Vec3 FixTLSPHDie::surface_normal(int f, const double *lam, const Vec3 &n) const
 {
-  const Vec3 e0 = t.b - t.a, e1 = t.c - t.a, ep = cp - t.a;
-  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1);
-  const double dp0 = ep.dot(e0), dp1 = ep.dot(e1), den = d00 * d11 - d01 * d01;
-  const double v = (d11 * dp0 - d01 * dp1) / den, w = (d00 * dp1 - d01 * dp0) / den;
-  const double lam[3] = {1.0 - v - w, v, w};
-  constexpr double ON_EDGE = 1.0e-9;    // a barycentric coordinate this small: cp on the edge
   int nedge = 0, edge = 0, corner = 0;
   for (int k = 0; k < 3; k++)
-    if (lam[k] < ON_EDGE) {
+    if (lam[k] == 0.0) {
       nedge++;
       edge = k;
     } else
       corner = k;
-  const unsigned char cr = crease[t.id];
+  const unsigned char cr = crease[f];
   if ((nedge == 1 && (cr & (1 << edge))) || (nedge >= 2 && (cr & (8 << corner)))) return n;
-  const auto &cn = corner_normal[t.id];
+  const auto &cn = corner_normal[f];
   const Vec3 m = (lam[0] * cn[0] + lam[1] * cn[1] + lam[2] * cn[2]).normalized();
-  return e0.cross(e1).dot(n) < 0.0 ? Vec3(-m) : m;
+  return face_normal[f].dot(n) < 0.0 ? Vec3(-m) : m;
 }
 
 // contact force on owned particle i: normal law per face, friction on the resultant
@@ -561,7 +645,7 @@ void FixTLSPHDie::contact(int i)
   double kn_sum = 0.0;
   bool touching = false;
   for (const Contact &c : accepted) {
-    double delta = R - c.dist;
+    double delta = R - c.gap;
     Vec3 vrel = vi - vel;
     double vn = vrel.dot(c.n);    // rate of the overlap, -d delta/dt
     if (spread) {    // the surface point: delta, its velocity, the weights of its force
@@ -575,7 +659,7 @@ void FixTLSPHDie::contact(int i)
       const double s = FcTn.norm();
       double dphi;
       const double phi = reach(s, dphi), a = R * phi;
-      delta = a - c.dist;
+      delta = a - c.gap;
       if (!(delta > 0.0)) continue;
       const Vec3 d = (-a / (s * s)) * (Freset * FcTn);    // n_f . F d = -a
       pair->extrapolation_weights(i, d, wts);
@@ -611,7 +695,7 @@ void FixTLSPHDie::contact(int i)
   // the die map counts every face within the contact distance as touched, not only the
   // accepted contact planes: a particle covers about l0 x l0 of a finely meshed surface
   for (const Contact &c : cand)
-    if (c.dist < R) face_touched[c.face] = 1.0;
+    if (c.gap < R) face_touched[c.face] = 1.0;
   const Vec3 Ft = friction(pa + HIST, Fn, kn_sum, vsurf - vel, m, i);
   const Vec3 Fc = Fn + Ft;
   if (spread)
@@ -995,6 +1079,8 @@ double FixTLSPHDie::memory_usage()
   bytes += (double) index.triangles().size() * sizeof(TLSPH::TriangleIndex::Triangle) * 2;
   bytes += (double) fload.capacity() * sizeof(double);
   bytes += (double) corner_normal.size() * sizeof(corner_normal[0]) + crease.size();
+  bytes += (double) (face_normal.size() + vertex_side.size()) * sizeof(Vec3);
+  bytes += (double) edge_side.size() * sizeof(edge_side[0]);
   bytes += (double) (wts.capacity() + wfirst.capacity()) * sizeof(wts[0]);
   return bytes;
 }

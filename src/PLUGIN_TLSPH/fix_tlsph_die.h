@@ -53,9 +53,10 @@ class FixTLSPHDie : public Fix {
     int ivar = -1;
   };
   struct Contact {      // one particle-face contact
-    TLSPH::Vec3 cp, n;  // closest point on the face, unit vector from it to the particle
-    double dist;
+    TLSPH::Vec3 cp, n;  // closest point on the face, unit vector of the push (out of the die)
+    double dist, gap;   // distance to the face; gap = -dist where the centre is inside
     int face;
+    double lam[3];      // cp's barycentric coordinates on the face
     TLSPH::Vec3 nf;     // surface_normal(): smoothed normal at cp, on a crease n
   };
 
@@ -69,6 +70,11 @@ class FixTLSPHDie : public Fix {
   // per face, bit k: the edge opposite corner k is a crease (its faces more than CREASE
   // apart, or a boundary edge); bit 3 + k: corner k lies on a crease
   std::vector<unsigned char> crease;
+  // oriented yes: the facets' normals point out of the die; a centre behind them is inside
+  bool oriented = false;
+  std::vector<TLSPH::Vec3> face_normal;                   // unit, right-hand winding
+  std::vector<std::array<TLSPH::Vec3, 3>> edge_side;     // side_normals(), per face edge
+  std::vector<TLSPH::Vec3> vertex_side;                   // and per vertex
   double area_total;
   TLSPH::TriangleIndex index;           // this rank's triangles, die frame
   TLSPH::Vec3 index_lo, index_hi;       // die-frame box whose triangles the index holds
@@ -116,9 +122,12 @@ class FixTLSPHDie : public Fix {
   double contact_radius(int) const;
   void update_index();
   void find_contacts(const TLSPH::Vec3 &, double);
-  void smooth_normals();
-  TLSPH::Vec3 surface_normal(const TLSPH::TriangleIndex::Triangle &, const TLSPH::Vec3 &,
-                             const TLSPH::Vec3 &) const;
+  void analyse_mesh();
+  void smooth_normals(const std::vector<std::vector<int>> &,
+                      const std::vector<std::array<int, 3>> &);
+  void side_normals(const std::vector<std::vector<int>> &, const std::vector<std::array<int, 3>> &);
+  bool inside(int, const double *, const TLSPH::Vec3 &) const;
+  TLSPH::Vec3 surface_normal(int, const double *, const TLSPH::Vec3 &) const;
   void contact(int);
   void apply(const std::vector<std::pair<int, double>> &, const TLSPH::Vec3 &);
   void blend_weights(std::vector<std::pair<int, double>> &, double) const;

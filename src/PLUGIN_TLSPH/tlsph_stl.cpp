@@ -251,26 +251,56 @@ Mesh read_stl(const std::string &path)
 
 /* ---------------------------------------------------------------------- */
 
-Vec3 closest_point_on_triangle(const Vec3 &p, const Vec3 &a, const Vec3 &b, const Vec3 &c)
+Vec3 closest_point_on_triangle(const Vec3 &p, const Vec3 &a, const Vec3 &b, const Vec3 &c,
+                               double *lam)
 {
+  double dummy[3];
+  double *l = lam ? lam : dummy;
+  auto at = [l](double la, double lb, double lc) {
+    l[0] = la;
+    l[1] = lb;
+    l[2] = lc;
+  };
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a;    // vertex region a
+  if (d1 <= 0.0 && d2 <= 0.0) {    // vertex region a
+    at(1.0, 0.0, 0.0);
+    return a;
+  }
   const Vec3 bp = p - b;
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return b;    // vertex region b
+  if (d3 >= 0.0 && d4 <= d3) {    // vertex region b
+    at(0.0, 1.0, 0.0);
+    return b;
+  }
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;    // edge ab
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {    // edge ab
+    const double v = d1 / (d1 - d3);
+    at(1.0 - v, v, 0.0);
+    return a + v * ab;
+  }
   const Vec3 cp = p - c;
   const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return c;    // vertex region c
+  if (d6 >= 0.0 && d5 <= d6) {    // vertex region c
+    at(0.0, 0.0, 1.0);
+    return c;
+  }
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;    // edge ac
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {    // edge ac
+    const double w = d2 / (d2 - d6);
+    at(1.0 - w, 0.0, w);
+    return a + w * ac;
+  }
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);    // edge bc
-  const double denom = 1.0 / (va + vb + vc);                        // face interior
-  return a + (vb * denom) * ab + (vc * denom) * ac;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {    // edge bc
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    at(0.0, 1.0 - w, w);
+    return b + w * (c - b);
+  }
+  const double denom = 1.0 / (va + vb + vc);    // face interior
+  const double v = vb * denom, w = vc * denom;
+  at(1.0 - v - w, v, w);
+  return a + v * ab + w * ac;
 }
 
 /* ---------------------------------------------------------------------- */

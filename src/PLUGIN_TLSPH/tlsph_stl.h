@@ -30,8 +30,10 @@ Mesh parse_stl(const char *data, std::size_t size, const std::string &name);
 // read and parse an STL file
 Mesh read_stl(const std::string &path);
 
-// closest point to p on triangle (a, b, c)
-Vec3 closest_point_on_triangle(const Vec3 &p, const Vec3 &a, const Vec3 &b, const Vec3 &c);
+// closest point to p on triangle (a, b, c); lam (if given) gets its barycentric
+// coordinates, exactly zero for the corners it is not on when it is on an edge or corner
+Vec3 closest_point_on_triangle(const Vec3 &p, const Vec3 &a, const Vec3 &b, const Vec3 &c,
+                               double *lam = nullptr);
 
 // Bounding-volume hierarchy over a set of triangles: query() visits every triangle whose
 // bounding box comes within r of a point. Leaves hold at most LEAF triangles.

@@ -86,6 +86,8 @@ STL = {
                 stlgen.binary_bytes(stlgen.plane(n=1))[84 + 12 + 8:]),
     "bin_zero_facets": b"x" * 80 + struct.pack("<I", 0),
     "garbage": bytes(range(256)) * 3,
+    # two facets sharing the edge (1 0 -1)-(0 1 -1), the second wound the other way
+    "flipped": "solid d\n" + GOOD_FACET + facet("1 0 -1", "0 1 -1", "1 1 -1") + "endsolid d\n",
 }
 
 
@@ -206,6 +208,10 @@ CASES = [
          ["stroke must be > 0"], stl="good"),
     case("die_surface_word", "tlsph/die", dict(extra=DIE + "surface maybe"),
          ["surface must be yes or no"], stl="good"),
+    case("die_oriented_word", "tlsph/die", dict(extra=DIE + "oriented 1"),
+         ["oriented must be yes or no"], stl="good"),
+    case("die_oriented_flipped", "tlsph/die", dict(extra=DIE + "oriented yes"),
+         ["oriented yes needs facets wound one way", "1 shared edges"], stl="flipped"),
     case("die_surface_no_pair", "tlsph/die", dict(ZERO, extra=DIE + "surface yes"),
          ["surface yes requires pair_style tlsph"], stl="good"),
     case("die_vtp_zero", "tlsph/die", dict(extra=DIE + "vtp 0 map"), ["vtp interval must be > 0"],

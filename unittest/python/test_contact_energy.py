@@ -68,7 +68,7 @@ def test_conservative_contact_energy_is_the_stored_energy(tmp_path, v, tol, die)
 #   and the surface load takes the closest-point direction, the same from both faces
 #   (3.4e-5 / 1.2e-4; 0.24 with the nearest face's own normal, which flips between them)
 @pytest.mark.parametrize("segments,x0", [(24, 1.5), (2, 1.0)], ids=["cylinder", "ridge"])
-@pytest.mark.parametrize("die", ["", "surface yes"])
+@pytest.mark.parametrize("die", ["", "surface yes", "oriented yes", "surface yes oriented yes"])
 def test_rebound_on_faceted_die_conserves_energy(tmp_path, segments, x0, die):
     stlgen.write_ascii(tmp_path / "plane.stl", stlgen.cylinder(4.0, 6.0, segments, x0=x0, z0=-4.0))
     lmp(rebound_script(5.0, 0.0, 3000, die), tmp_path)
@@ -102,6 +102,44 @@ run 6000
     e, w, pen, ec, es, ef = history(tmp_path / "hist.txt")[:, 1:].T
     assert es.max() > 0.2 * e[0] and es[-1] == 0    # a real contact, then rebounded
     assert np.abs(ec - es).max() < 0.1 * es.max(), np.abs(ec - es).max() / es.max()
+
+
+# a block thrown at a soft die (stiffness 0.001) faster than the contact can stop it within
+# the contact distance R = 0.5: the particle centres cross the die surface, up to 0.4
+# deep. With oriented yes the die knows its inside from the facets' winding and keeps
+# pushing the centres out (overlap R + depth), the block rebounds at its impact speed and
+# the contact is conservative (measured |contact - stored| below 2.1e-5 of the kinetic
+# energy, rebound speed within 1e-5 of 30 m/s, at the centres and the surface points
+# alike); without it the force turns round once a centre has crossed and the block goes
+# through. Two dies: the plane's 2 x 2 cells put the block over their inner edges and
+# vertex; on the faceted cylinder a crossed centre is near several facets, whose own
+# closest points (on their edges) must not decide the side.
+@pytest.mark.parametrize("shape", ["plane", "cylinder"])
+@pytest.mark.parametrize("die", ["", "surface yes"])
+@pytest.mark.parametrize("oriented", ["yes", "no"])
+def test_oriented_die_pushes_crossed_centres_out(tmp_path, shape, die, oriented):
+    mesh = stlgen.plane() if shape == "plane" else stlgen.cylinder(4.0, 6.0, 24, x0=1.5, z0=-4.0)
+    stlgen.write_ascii(tmp_path / "plane.stl", mesh)
+    v = 30.0
+    lmp(header(box="-4 8 -4 8 -8 6", region="0 3 0 3 0 3") + f"""
+displace_atoms all move 0 0 0.6 units box
+fix die all tlsph/die plane.stl stiffness 0.001 damping 0 {die} oriented {oriented}
+velocity all set 0 0 -{v}
+fix int all tlsph/integrate cfl 0.3
+compute e all tlsph/energy
+variable zmin equal bound(all,zmin)
+variable vz equal vcm(all,z)
+fix hist all ave/time 1 1 1 c_e[6] f_die[13] f_die[14] f_die[15] v_zmin v_vz file hist.txt format " %.15g"
+run 2500
+""", tmp_path)
+    e, pen, ec, es, zmin, vz = history(tmp_path / "hist.txt")[:, 1:].T
+    if oriented == "no":
+        assert zmin[-1] < -2.0 and vz[-1] < -0.9 * v    # through the die
+        return
+    assert pen.max() > 0.75    # the centres went 0.25 or more past the surface
+    assert zmin[-1] > 1.5 and es[-1] == 0    # rebounded
+    assert abs(vz[-1] - v) < 1e-4 * v, vz[-1]
+    assert np.abs(ec - es).max() < 1e-4 * e[0], np.abs(ec - es).max() / e[0]
 
 
 def test_damped_contact_dissipates(tmp_path):

@@ -49,6 +49,37 @@ TEST(StlGeometry, ClosestPointMatchesSampling)
   EXPECT_TRUE(TLSPH::closest_point_on_triangle(Vec3(-1, -1, 1), a, b, c).isApprox(a));
 }
 
+// the barycentric coordinates given with the closest point: they rebuild it, they are
+// exactly zero for the corners a point on an edge or at a corner is not on, and none is
+// zero inside the face (what the die's crease and inside tests read)
+TEST(StlGeometry, ClosestPointBarycentrics)
+{
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int t = 0; t < 200; t++) {
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
+    const Vec3 p(u(rng), u(rng), u(rng));
+    double lam[3];
+    const Vec3 cp = TLSPH::closest_point_on_triangle(p, a, b, c, lam);
+    EXPECT_NEAR(lam[0] + lam[1] + lam[2], 1.0, 1e-12);
+    EXPECT_LE((lam[0] * a + lam[1] * b + lam[2] * c - cp).norm(), 1e-12);
+    for (double l : lam) EXPECT_GE(l, 0.0);
+  }
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  double lam[3];
+  TLSPH::closest_point_on_triangle(Vec3(0.2, 0.3, 5), a, b, c, lam);
+  EXPECT_TRUE(lam[0] > 0.0 && lam[1] > 0.0 && lam[2] > 0.0);
+  TLSPH::closest_point_on_triangle(Vec3(0.5, -3, 1), a, b, c, lam);    // edge ab
+  EXPECT_EQ(lam[2], 0.0);
+  EXPECT_DOUBLE_EQ(lam[1], 0.5);
+  TLSPH::closest_point_on_triangle(Vec3(2, 2, 0), a, b, c, lam);    // edge bc
+  EXPECT_EQ(lam[0], 0.0);
+  TLSPH::closest_point_on_triangle(Vec3(-1, 0.5, 0), a, b, c, lam);    // edge ac
+  EXPECT_EQ(lam[1], 0.0);
+  TLSPH::closest_point_on_triangle(Vec3(-1, -1, 1), a, b, c, lam);    // corner a
+  EXPECT_TRUE(lam[0] == 1.0 && lam[1] == 0.0 && lam[2] == 0.0);
+}
+
 TEST(StlGeometry, BvhQueryFindsExactlyTheNearbyTriangles)
 {
   std::mt19937 rng(11);
