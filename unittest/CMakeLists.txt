@@ -1,9 +1,11 @@
-# C++ unit tests (GoogleTest, Debian's libgtest-dev) of the plugin's header-only math, and the
-# pytest suite that drives the host LAMMPS with the plugin; both run under CTest.
+# C++ unit tests (GoogleTest, Debian's libgtest-dev) of the plugin's math with no LAMMPS
+# dependency (the headers, the flow stress table), and the pytest suite that drives the host
+# LAMMPS with the plugin; both run under CTest.
 find_package(GTest REQUIRED)
 file(GLOB TLSPH_GTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp)
 if(TLSPH_GTESTS)
-  add_executable(tlsph_unittests ${TLSPH_GTESTS})
+  add_executable(tlsph_unittests ${TLSPH_GTESTS}
+    ${PROJECT_SOURCE_DIR}/src/PLUGIN_TLSPH/tlsph_flow_table.cpp)
   target_include_directories(tlsph_unittests PRIVATE ${PROJECT_SOURCE_DIR}/src/PLUGIN_TLSPH)
   target_link_libraries(tlsph_unittests PRIVATE GTest::gtest_main Eigen3::Eigen)
   if(TLSPH_SANITIZE)
@@ -25,13 +27,15 @@ foreach(t ${TLSPH_PYTESTS})
     TIMEOUT 1200)
 endforeach()
 
-# STL reader and triangle geometry of fix tlsph/die (src/PLUGIN_TLSPH/tlsph_stl.cpp, no LAMMPS
-# dependency): GoogleTest cases, and a bounded fuzz run of the reader under AddressSanitizer and
+# STL reader, triangle geometry and die surface of fix tlsph/die (src/PLUGIN_TLSPH/tlsph_stl.cpp
+# and tlsph_die_surface.cpp, no LAMMPS dependency): GoogleTest cases, and a bounded fuzz run of the reader under AddressSanitizer and
 # UndefinedBehaviorSanitizer. fuzz/fuzz_stl.cpp is a libFuzzer target; g++ has no libFuzzer, so
 # fuzz/fuzz_driver.cpp feeds it a reproducible stream of mutated STL inputs (for a libFuzzer
 # build see the comment in fuzz_stl.cpp; clang: apt-get install clang).
 set(TLSPH_STL_SOURCE ${PROJECT_SOURCE_DIR}/src/PLUGIN_TLSPH/tlsph_stl.cpp)
-add_executable(tlsph_stl_unittests ${CMAKE_CURRENT_SOURCE_DIR}/stl/test_stl_geometry.cpp ${TLSPH_STL_SOURCE})
+add_executable(tlsph_stl_unittests ${CMAKE_CURRENT_SOURCE_DIR}/stl/test_stl_geometry.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/stl/test_die_surface.cpp ${TLSPH_STL_SOURCE}
+  ${PROJECT_SOURCE_DIR}/src/PLUGIN_TLSPH/tlsph_die_surface.cpp)
 target_include_directories(tlsph_stl_unittests PRIVATE ${PROJECT_SOURCE_DIR}/src/PLUGIN_TLSPH)
 target_link_libraries(tlsph_stl_unittests PRIVATE GTest::gtest_main Eigen3::Eigen)
 gtest_discover_tests(tlsph_stl_unittests TEST_PREFIX "gtest.")

@@ -45,6 +45,7 @@
 #include "pair_tlsph.h"
 #include "tlsph_args.h"
 #include "tlsph_contact.h"
+#include "tlsph_vtp.h"
 #include "tlsph_kernel.h"
 #include "input.h"
 #include "memory.h"
@@ -69,8 +70,6 @@ using TLSPH::hertz_stiffness;
 
 static constexpr int RESTART_VERSION = 3;
 static constexpr double W2_MAX = 3.0;    // largest sum of squared surface-load weights
-static constexpr double COS_CREASE = 0.7071067811865476;    // cos 45 deg: an edge of the die
-static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
 // the surface load's reach over R, phi(s) = s up to s = 1, then rounded (C1, quadratic)
 // to REACH_MAX over s 1 .. 1 + TOP_SPAN, so that the contact search has a bound
 static constexpr double TOP_SPAN = 0.5;
@@ -92,7 +91,7 @@ static double reach(double s, double &dphi)
 }
 
 FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), area_total(0.0), motion(Motion::NONE), stroke(0.0), Ec(0.0), Hp(1.0),
+    Fix(lmp, narg, arg), motion(Motion::NONE), stroke(0.0), Ec(0.0), Hp(1.0),
     radius(0.0), damping(0.0), mu(0.0), mfactor(0.0), kshear(0.0), state(nullptr),
     surface_load(false), pair(nullptr),
     peratom(nullptr), face_steps(0), vtp_every(0), ncontact(0.0), maxpen(0.0), work(0.0),
@@ -103,8 +102,6 @@ FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
   disp = vel = vcmd = step_disp = Vec3::Zero();
   for (int k = 0; k < 3; k++) fsum[k] = fsum_prev[k] = 0.0;
   for (double &g : global) g = 0.0;
-  index_lo = Vec3::Constant(1.0e300);
-  index_hi = Vec3::Constant(-1.0e300);
 
   parse_keywords(narg, arg);
 
@@ -112,7 +109,7 @@ FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
   restart_peratom = 1;
   comm_reverse = 3;
   vector_flag = 1;
-  size_vector = 16;
+  size_vector = NGLOBAL;
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;
@@ -214,19 +211,12 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
       need(iarg, 1, "shear_yield");
       kshear = positive(num(iarg + 1), "shear_yield");
       iarg += 2;
-    } else if (key == "surface") {
-      need(iarg, 1, "surface");
+    } else if (key == "surface" || key == "oriented") {
+      need(iarg, 1, key.c_str());
       const std::string word = arg[iarg + 1];
       if (word != "yes" && word != "no")
-        error->all(FLERR, "Fix tlsph/die surface must be yes or no, got '{}'", word);
-      surface_load = word == "yes";
-      iarg += 2;
-    } else if (key == "oriented") {
-      need(iarg, 1, "oriented");
-      const std::string word = arg[iarg + 1];
-      if (word != "yes" && word != "no")
-        error->all(FLERR, "Fix tlsph/die oriented must be yes or no, got '{}'", word);
-      oriented = word == "yes";
+        error->all(FLERR, "Fix tlsph/die {} must be yes or no, got '{}'", key, word);
+      (key == "surface" ? surface_load : oriented) = word == "yes";
       iarg += 2;
     } else if (key == "vtp") {
       need(iarg, 2, "vtp");
@@ -261,6 +251,7 @@ void FixTLSPHDie::parse_component(const std::string &key, const char *word, Comp
 // rank 0 reads the file; every rank gets the mesh, placed: x = R(axis, angle) (scale X) + shift
 void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const Vec3 &shift)
 {
+  TLSPH::Mesh mesh;
   std::string msg;
   if (comm->me == 0) {
     try {
@@ -286,160 +277,29 @@ void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const 
   MPI_Bcast(mesh.vertices.data(), 3 * sizes[0], MPI_DOUBLE, 0, world);
   MPI_Bcast(mesh.faces.data(), 3 * sizes[1], MPI_INT, 0, world);
 
-  const Eigen::Matrix3d rot =
-      Eigen::AngleAxisd(angle * M_PI / 180.0, axis.normalized()).toRotationMatrix();
-  for (Vec3 &v : mesh.vertices) v = rot * (scale * v) + shift;
-
-  const int nf = mesh.faces.size();
-  face_area.resize(nf);
-  area_total = 0.0;
-  Vec3 lo = mesh.vertices[0], hi = lo;
-  for (const Vec3 &v : mesh.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  for (int f = 0; f < nf; f++) {
-    const auto &t = mesh.faces[f];
-    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    face_area[f] = 0.5 * (b - a).cross(c - a).norm();
-    area_total += face_area[f];
-  }
-  if (surface_load || oriented) analyse_mesh();
+  surface.place(std::move(mesh), scale, axis, angle, shift);
+  const int flipped = surface_load || oriented ? surface.analyse(surface_load, oriented) : 0;
+  if (oriented && flipped > 0)
+    error->all(FLERR,
+               "Fix tlsph/die {}: oriented yes needs facets wound one way (their normals out "
+               "of the die), but {} shared edges of '{}' join facets wound against each other",
+               id, flipped, file);
+  const int nf = surface.mesh().faces.size();
   face_fn.assign(nf, 0.0);
   face_touched.assign(nf, 0.0);
   face_pen.assign(nf, 0.0);
 
   if (comm->me == 0) {
+    const Vec3 lo = surface.lower(), hi = surface.upper();
     utils::logmesg(lmp,
                    "fix tlsph/die {}: '{}' ({} STL), {} faces, {} vertices, area {:.6g}, "
                    "placed box ({:.6g} {:.6g} {:.6g}) - ({:.6g} {:.6g} {:.6g})\n",
-                   id, file, mesh.binary ? "binary" : "ASCII", nf, sizes[0], area_total, lo[0],
-                   lo[1], lo[2], hi[0], hi[1], hi[2]);
-    if (mesh.ndegenerate > 0)
+                   id, file, sizes[3] ? "binary" : "ASCII", nf, sizes[0], surface.area(),
+                   lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    if (sizes[2] > 0)
       error->warning(FLERR, "Fix tlsph/die {}: {} degenerate facets in '{}' skipped", id,
-                     mesh.ndegenerate, file);
+                     sizes[2], file);
   }
-}
-
-// the mesh's faces around each vertex and across each edge: face_normal (right-hand
-// winding), and what surface yes and oriented yes need of them
-void FixTLSPHDie::analyse_mesh()
-{
-  const int nf = mesh.faces.size();
-  face_normal.resize(nf);
-  std::vector<std::vector<int>> at_vertex(mesh.vertices.size());
-  for (int f = 0; f < nf; f++) {
-    const auto &t = mesh.faces[f];
-    face_normal[f] = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
-                         .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
-                         .normalized();
-    for (int k = 0; k < 3; k++) at_vertex[t[k]].push_back(f);
-  }
-  // across[f][k]: the face on the other side of the edge opposite corner k, -1 where the
-  // edge has one face only or more than two (the mesh's boundary); flipped: faces that run
-  // a shared edge the same way, i.e. are wound against each other
-  std::vector<std::array<int, 3>> across(nf);
-  int flipped = 0;
-  for (int f = 0; f < nf; f++)
-    for (int k = 0; k < 3; k++) {
-      const int v1 = mesh.faces[f][(k + 1) % 3], v2 = mesh.faces[f][(k + 2) % 3];
-      int other = -1, count = 0;
-      for (int g : at_vertex[v1]) {
-        if (g == f) continue;
-        const auto &u = mesh.faces[g];
-        for (int m = 0; m < 3; m++)
-          if (u[m] == v2) {
-            other = g;
-            count++;
-            if (u[(m + 2) % 3] == v1) flipped++;    // g also runs v1 -> v2
-          }
-      }
-      across[f][k] = count == 1 ? other : -1;
-    }
-  if (surface_load) smooth_normals(at_vertex, across);
-  if (oriented) {
-    if (flipped > 0)
-      error->all(FLERR,
-                 "Fix tlsph/die {}: oriented yes needs facets wound one way (their normals "
-                 "out of the die), but {} shared edges of '{}' join facets wound against "
-                 "each other",
-                 id, flipped / 2, file);
-    side_normals(at_vertex, across);
-  }
-}
-
-// corner normals of every face: at each vertex, the area-weighted mean of the normals of
-// the faces there within CREASE of the face's own; and the creases: the edges whose faces
-// are further apart (or that have one face only), and the corners on them (what surface
-// yes interpolates, and where it takes the closest-point direction instead)
-void FixTLSPHDie::smooth_normals(const std::vector<std::vector<int>> &at_vertex,
-                                 const std::vector<std::array<int, 3>> &across)
-{
-  const int nf = mesh.faces.size();
-  corner_normal.resize(nf);
-  crease.assign(nf, 0);
-  std::vector<char> on_crease(mesh.vertices.size(), 0);
-  for (int f = 0; f < nf; f++)
-    for (int k = 0; k < 3; k++) {
-      Vec3 sum = Vec3::Zero();
-      for (int g : at_vertex[mesh.faces[f][k]])
-        if (face_normal[g].dot(face_normal[f]) > COS_CREASE) sum += face_area[g] * face_normal[g];
-      corner_normal[f][k] = sum.normalized();
-      const int g = across[f][k];
-      if (g < 0 || face_normal[g].dot(face_normal[f]) <= COS_CREASE) {
-        crease[f] |= 1 << k;
-        on_crease[mesh.faces[f][(k + 1) % 3]] = on_crease[mesh.faces[f][(k + 2) % 3]] = 1;
-      }
-    }
-  for (int f = 0; f < nf; f++)
-    for (int k = 0; k < 3; k++)
-      if (on_crease[mesh.faces[f][k]]) crease[f] |= 8 << k;
-}
-
-// the normals that tell the die's outside from its inside at a closest point (Baerentzen
-// and Aanaes, IEEE TVCG 11, 2005): the face's own in its interior, the mean of the two
-// faces' on an edge, the faces' angle-weighted mean at a vertex. Zero on the mesh's
-// boundary, where the die has no inside.
-void FixTLSPHDie::side_normals(const std::vector<std::vector<int>> &at_vertex,
-                               const std::vector<std::array<int, 3>> &across)
-{
-  const int nf = mesh.faces.size(), nv = mesh.vertices.size();
-  edge_side.resize(nf);
-  vertex_side.assign(nv, Vec3::Zero());
-  std::vector<char> boundary(nv, 0);
-  for (int f = 0; f < nf; f++)
-    for (int k = 0; k < 3; k++) {
-      const int g = across[f][k];
-      edge_side[f][k] = g < 0 ? Vec3::Zero() : Vec3(face_normal[f] + face_normal[g]);
-      if (g < 0) boundary[mesh.faces[f][(k + 1) % 3]] = boundary[mesh.faces[f][(k + 2) % 3]] = 1;
-    }
-  for (int v = 0; v < nv; v++) {
-    if (boundary[v]) continue;
-    for (int f : at_vertex[v]) {
-      const auto &t = mesh.faces[f];
-      const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-      const Vec3 e1 = mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[v];
-      const Vec3 e2 = mesh.vertices[t[(k + 2) % 3]] - mesh.vertices[v];
-      vertex_side[v] += std::atan2(e1.cross(e2).norm(), e1.dot(e2)) * face_normal[f];
-    }
-  }
-}
-
-// whether the point p, whose closest point on face f has the barycentric coordinates lam,
-// lies inside the die (oriented yes; never on the mesh's boundary)
-bool FixTLSPHDie::inside(int f, const double *lam, const Vec3 &d) const
-{
-  int nzero = 0, edge = 0, corner = 0;
-  for (int k = 0; k < 3; k++)
-    if (lam[k] == 0.0) {
-      nzero++;
-      edge = k;
-    } else
-      corner = k;
-  const Vec3 &side = nzero == 0 ? face_normal[f]
-      : nzero == 1              ? edge_side[f][edge]
-                                : vertex_side[mesh.faces[f][corner]];
-  return side.dot(d) < 0.0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -548,82 +408,7 @@ void FixTLSPHDie::update_index()
     rmax = std::max(rmax, r);
   }
   if (rmax == 0.0) return;
-  if ((lo.array() >= index_lo.array()).all() && (hi.array() <= index_hi.array()).all()) return;
-
-  const Vec3 margin = Vec3::Constant(4.0 * rmax + neighbor->skin);
-  index_lo = lo - margin;
-  index_hi = hi + margin;
-  std::vector<TLSPH::TriangleIndex::Triangle> mine;
-  for (int f = 0; f < (int) mesh.faces.size(); f++) {
-    const auto &t = mesh.faces[f];
-    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    const Vec3 tlo = a.cwiseMin(b).cwiseMin(c), thi = a.cwiseMax(b).cwiseMax(c);
-    if ((thi.array() >= index_lo.array()).all() && (tlo.array() <= index_hi.array()).all())
-      mine.push_back({a, b, c, f});
-  }
-  index.build(std::move(mine));
-}
-
-/* ----------------------------------------------------------------------
-   contacts of a particle at p (die frame) with contact distance R: every face closer
-   than R, nearest first, except a face whose closest point is not in front of an
-   already accepted contact plane (the shared edge of a flat or convex pair of faces) or
-   whose normal is within 30 degrees of an accepted one (facets of one curved surface)
-------------------------------------------------------------------------- */
-
-void FixTLSPHDie::find_contacts(const Vec3 &p, double R)
-{
-  cand.clear();
-  accepted.clear();
-  index.query(p, R, [&](const TLSPH::TriangleIndex::Triangle &t) {
-    Contact c;
-    c.cp = TLSPH::closest_point_on_triangle(p, t.a, t.b, t.c, c.lam);
-    const Vec3 d = p - c.cp;
-    c.dist = c.gap = d.norm();
-    if (!(c.dist < R)) return;
-    c.n = c.dist > 1.0e-12 * R ? Vec3(d / c.dist) : (t.b - t.a).cross(t.c - t.a).normalized();
-    c.face = t.id;
-    cand.push_back(c);
-  });
-  std::sort(cand.begin(), cand.end(), [](const Contact &u, const Contact &v) {
-    return u.dist < v.dist || (u.dist == v.dist && u.face < v.face);
-  });
-  // the die's side is a property of the point, told at its closest point on the whole
-  // mesh (a further face's closest point on an edge can lie behind that edge from a point
-  // outside the die); a centre inside is pushed out the way it came in
-  if (oriented && !cand.empty() && inside(cand[0].face, cand[0].lam, p - cand[0].cp)) {
-    cand[0].n = -cand[0].n;
-    cand[0].gap = -cand[0].dist;
-  }
-  for (Contact &c : cand) c.nf = surface_load ? surface_normal(c.face, c.lam, c.n) : c.n;
-  const double tol = 1.0e-9 * R;
-  for (const Contact &c : cand) {
-    bool keep = true;
-    for (const Contact &a : accepted)
-      if (a.n.dot(c.cp - a.cp) <= tol || a.n.dot(c.n) > COS_SAME_FACE) keep = false;
-    if (keep) accepted.push_back(c);
-  }
-}
-
-// the die's normal at the closest point (barycentric coordinates lam) of face f, on
-// the side the contact pushes to (n): on a crease (cp on a crease edge, or at a corner on one) n itself, which turns
-// continuously around a convex edge and is the same from the faces on either side; else
-// the corner normals interpolated with cp's barycentric coordinates (continuous across
-// the edges of a smooth surface), on the particle's side of the face
-Vec3 FixTLSPHDie::surface_normal(int f, const double *lam, const Vec3 &n) const
-{
-  int nedge = 0, edge = 0, corner = 0;
-  for (int k = 0; k < 3; k++)
-    if (lam[k] == 0.0) {
-      nedge++;
-      edge = k;
-    } else
-      corner = k;
-  const unsigned char cr = crease[f];
-  if ((nedge == 1 && (cr & (1 << edge))) || (nedge >= 2 && (cr & (8 << corner)))) return n;
-  const auto &cn = corner_normal[f];
-  const Vec3 m = (lam[0] * cn[0] + lam[1] * cn[1] + lam[2] * cn[2]).normalized();
-  return face_normal[f].dot(n) < 0.0 ? Vec3(-m) : m;
+  surface.cover(lo, hi, Vec3::Constant(4.0 * rmax + neighbor->skin));
 }
 
 // contact force on owned particle i: normal law per face, friction on the resultant
@@ -633,7 +418,7 @@ void FixTLSPHDie::contact(int i)
   const double R = rad[i];
   const Vec3 p = Vec3(atom->x[i][0], atom->x[i][1], atom->x[i][2]) - disp;
   accepted.clear();
-  if (p.allFinite()) find_contacts(p, surface_load ? REACH_MAX * R : R);
+  if (p.allFinite()) surface.find_contacts(p, surface_load ? REACH_MAX * R : R, cand, accepted);
   TLSPH::Mat3 F, Freset;
   const bool spread = pair && !accepted.empty() && pair->deformation(i, F);
   if (spread) Freset = TLSPH::mat_from9(&state->state[i][FixTLSPHState::FTOT]);
@@ -865,11 +650,13 @@ void FixTLSPHDie::reduce_tallies()
   double loc[8] = {fsum[0], fsum[1], fsum[2], ncontact, work, econtact, estored, efriction},
          all[8];
   MPI_Allreduce(loc, all, 8, MPI_DOUBLE, MPI_SUM, world);
-  for (int k = 0; k < 3; k++) global[k] = -all[k];
-  global[9] = all[4];
-  global[10] = all[3];
-  for (int k = 0; k < 3; k++) global[13 + k] = all[5 + k];
-  MPI_Allreduce(&maxpen, &global[12], 1, MPI_DOUBLE, MPI_MAX, world);
+  for (int k = 0; k < 3; k++) global[REACTION + k] = -all[k];
+  global[NCONTACT] = all[3];
+  global[WORK] = all[4];
+  global[ECONTACT] = all[5];
+  global[ESTORED] = all[6];
+  global[EFRICTION] = all[7];
+  MPI_Allreduce(&maxpen, &global[MAXPEN], 1, MPI_DOUBLE, MPI_MAX, world);
   reduced = 1;
 }
 
@@ -878,18 +665,18 @@ double FixTLSPHDie::fill_fraction()
   std::vector<double> touched(face_touched.size());
   MPI_Allreduce(face_touched.data(), touched.data(), touched.size(), MPI_DOUBLE, MPI_MAX, world);
   double a = 0.0;
-  for (size_t f = 0; f < touched.size(); f++) a += touched[f] * face_area[f];
+  for (size_t f = 0; f < touched.size(); f++) a += touched[f] * surface.face_area(f);
   fill_reduced = 1;
-  return a / area_total;
+  return a / surface.area();
 }
 
 double FixTLSPHDie::compute_vector(int n)
 {
-  if (n >= 3 && n <= 5) return disp[n - 3];
-  if (n >= 6 && n <= 8) return vel[n - 6];
-  if (n == 11) {
-    if (!fill_reduced) global[11] = fill_fraction();
-    return global[11];
+  if (n >= DISP && n < DISP + 3) return disp[n - DISP];
+  if (n >= VEL && n < VEL + 3) return vel[n - VEL];
+  if (n == FILL) {
+    if (!fill_reduced) global[FILL] = fill_fraction();
+    return global[FILL];
   }
   if (!reduced) reduce_tallies();
   return global[n];
@@ -903,7 +690,7 @@ double FixTLSPHDie::compute_vector(int n)
 
 void FixTLSPHDie::write_vtp()
 {
-  const int nf = mesh.faces.size();
+  const int nf = surface.mesh().faces.size();
   std::vector<double> fn(nf), touched(nf), pen(nf);
   MPI_Reduce(face_fn.data(), fn.data(), nf, MPI_DOUBLE, MPI_SUM, 0, world);
   MPI_Reduce(face_touched.data(), touched.data(), nf, MPI_DOUBLE, MPI_MAX, 0, world);
@@ -913,36 +700,15 @@ void FixTLSPHDie::write_vtp()
   face_steps = 0;
   if (comm->me != 0) return;
 
-  const std::string name = fmt::format("{}.{}.vtp", vtp_prefix, update->ntimestep);
-  FILE *fp = fopen(name.c_str(), "w");
-  if (!fp) error->one(FLERR, "Fix tlsph/die: cannot write VTP file '{}': {}", name, utils::getsyserror());
-  const int nv = mesh.vertices.size();
-  utils::print(fp,
-             "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
-             "byte_order=\"LittleEndian\">\n<PolyData>\n<Piece NumberOfPoints=\"{}\" "
-             "NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"{}\">\n"
-             "<Points>\n<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
-             "format=\"ascii\">\n",
-             nv, nf);
-  for (const Vec3 &v : mesh.vertices) {
-    const Vec3 x = v + disp;
-    utils::print(fp, "{:.10g} {:.10g} {:.10g}\n", x[0], x[1], x[2]);
+  for (int f = 0; f < nf; f++) {
+    fn[f] /= steps * surface.face_area(f);    // the pressure
+    touched[f] = touched[f] > 0.0 ? 1.0 : 0.0;
   }
-  utils::print(fp, "</DataArray>\n</Points>\n<CellData Scalars=\"Pressure\">\n"
-                 "<DataArray type=\"Float64\" Name=\"Pressure\" format=\"ascii\">\n");
-  for (int f = 0; f < nf; f++) utils::print(fp, "{:.10g}\n", fn[f] / (steps * face_area[f]));
-  utils::print(fp, "</DataArray>\n<DataArray type=\"Int32\" Name=\"Contact\" format=\"ascii\">\n");
-  for (int f = 0; f < nf; f++) utils::print(fp, "{}\n", touched[f] > 0.0 ? 1 : 0);
-  utils::print(fp, "</DataArray>\n<DataArray type=\"Float64\" Name=\"MaxPenetration\" "
-                 "format=\"ascii\">\n");
-  for (int f = 0; f < nf; f++) utils::print(fp, "{:.10g}\n", pen[f]);
-  utils::print(fp, "</DataArray>\n</CellData>\n<Polys>\n<DataArray type=\"Int32\" "
-                 "Name=\"connectivity\" format=\"ascii\">\n");
-  for (const auto &t : mesh.faces) utils::print(fp, "{} {} {}\n", t[0], t[1], t[2]);
-  utils::print(fp, "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-  for (int f = 0; f < nf; f++) utils::print(fp, "{}\n", 3 * (f + 1));
-  utils::print(fp, "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n");
-  fclose(fp);
+  const std::string name = fmt::format("{}.{}.vtp", vtp_prefix, update->ntimestep);
+  if (!TLSPH::write_vtp(name, surface.mesh(), disp,
+                        {{"Pressure", false, &fn}, {"Contact", true, &touched},
+                         {"MaxPenetration", false, &pen}}))
+    error->one(FLERR, "Fix tlsph/die: cannot write VTP file '{}': {}", name, utils::getsyserror());
 }
 
 /* ---------------------------------------------------------------------- */
@@ -983,7 +749,7 @@ int FixTLSPHDie::unpack_exchange(int nlocal, double *buf)
 
 void FixTLSPHDie::write_restart(FILE *fp)
 {
-  const int nf = mesh.faces.size();
+  const int nf = surface.mesh().faces.size();
   std::vector<double> list(17 + 2 * nf);
   MPI_Allreduce(&work, &list[11], 1, MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(face_touched.data(), &list[12], nf, MPI_DOUBLE, MPI_MAX, world);
@@ -1007,7 +773,7 @@ void FixTLSPHDie::write_restart(FILE *fp)
 void FixTLSPHDie::restart(char *buf)
 {
   const auto *list = (double *) buf;
-  const int nf = mesh.faces.size();
+  const int nf = surface.mesh().faces.size();
   if (static_cast<int>(list[0]) != RESTART_VERSION)
     error->all(FLERR, "Fix tlsph/die: restart record version {}, this plugin reads {}",
                static_cast<int>(list[0]), RESTART_VERSION);
@@ -1074,13 +840,8 @@ void FixTLSPHDie::unpack_reverse_comm(int n, int *list, double *buf)
 double FixTLSPHDie::memory_usage()
 {
   double bytes = (double) atom->nmax * NCOL * sizeof(double);
-  bytes += (double) mesh.faces.size() * (4 * sizeof(double) + sizeof(mesh.faces[0]));
-  bytes += (double) mesh.vertices.size() * sizeof(Vec3);
-  bytes += (double) index.triangles().size() * sizeof(TLSPH::TriangleIndex::Triangle) * 2;
+  bytes += surface.memory_usage() + 3.0 * face_fn.size() * sizeof(double);
   bytes += (double) fload.capacity() * sizeof(double);
-  bytes += (double) corner_normal.size() * sizeof(corner_normal[0]) + crease.size();
-  bytes += (double) (face_normal.size() + vertex_side.size()) * sizeof(Vec3);
-  bytes += (double) edge_side.size() * sizeof(edge_side[0]);
   bytes += (double) (wts.capacity() + wfirst.capacity()) * sizeof(wts[0]);
   return bytes;
 }

@@ -9,7 +9,7 @@
 #define LMP_FIX_TLSPH_DIE_H
 
 #include "fix.h"
-#include "tlsph_stl.h"
+#include "tlsph_die_surface.h"
 
 #include <array>
 #include <string>
@@ -52,32 +52,12 @@ class FixTLSPHDie : public Fix {
     std::string var;
     int ivar = -1;
   };
-  struct Contact {      // one particle-face contact
-    TLSPH::Vec3 cp, n;  // closest point on the face, unit vector of the push (out of the die)
-    double dist, gap;   // distance to the face; gap = -dist where the centre is inside
-    int face;
-    double lam[3];      // cp's barycentric coordinates on the face
-    TLSPH::Vec3 nf;     // surface_normal(): smoothed normal at cp, on a crease n
-  };
+  using Contact = TLSPH::DieSurface::Contact;
 
-  // geometry: the placed mesh (die frame = lab frame at zero displacement)
+  // geometry: the placed mesh (die frame = lab frame at zero displacement), its search
   std::string file;
-  TLSPH::Mesh mesh;
-  std::vector<double> face_area;
-  // per face, its normal at each corner: the area-weighted mean of the normals of the
-  // faces at that vertex within CREASE of its own (a smooth die surface for surface yes)
-  std::vector<std::array<TLSPH::Vec3, 3>> corner_normal;
-  // per face, bit k: the edge opposite corner k is a crease (its faces more than CREASE
-  // apart, or a boundary edge); bit 3 + k: corner k lies on a crease
-  std::vector<unsigned char> crease;
-  // oriented yes: the facets' normals point out of the die; a centre behind them is inside
-  bool oriented = false;
-  std::vector<TLSPH::Vec3> face_normal;                   // unit, right-hand winding
-  std::vector<std::array<TLSPH::Vec3, 3>> edge_side;     // side_normals(), per face edge
-  std::vector<TLSPH::Vec3> vertex_side;                   // and per vertex
-  double area_total;
-  TLSPH::TriangleIndex index;           // this rank's triangles, die frame
-  TLSPH::Vec3 index_lo, index_hi;       // die-frame box whose triangles the index holds
+  TLSPH::DieSurface surface;
+  bool oriented = false;    // the facets' normals point out of the die (its inside known)
 
   // motion
   Motion motion;
@@ -109,7 +89,12 @@ class FixTLSPHDie : public Fix {
   // on the particles; energy taken up by the contact, stored in it now, friction work
   double fsum[3], fsum_prev[3], ncontact, maxpen, work, econtact, estored, efriction;
   int prev_read = 0;    // 1 from read_restart until the first step: setup keeps the last forces
-  double global[16];
+  // the global vector (documented, 1-based for users): reaction force, die displacement,
+  // die velocity, contact work, particles in contact, die fill, largest overlap, contact
+  // energy, stored contact energy, friction work
+  enum { REACTION = 0, DISP = 3, VEL = 6, WORK = 9, NCONTACT = 10, FILL = 11, MAXPEN = 12,
+         ECONTACT = 13, ESTORED = 14, EFRICTION = 15, NGLOBAL = 16 };
+  double global[NGLOBAL];
   int reduced, fill_reduced;
   std::vector<Contact> cand, accepted;
   std::vector<double> rad;    // contact distance R of each local particle, this step
@@ -121,13 +106,6 @@ class FixTLSPHDie : public Fix {
   TLSPH::Vec3 eval_components();
   double contact_radius(int) const;
   void update_index();
-  void find_contacts(const TLSPH::Vec3 &, double);
-  void analyse_mesh();
-  void smooth_normals(const std::vector<std::vector<int>> &,
-                      const std::vector<std::array<int, 3>> &);
-  void side_normals(const std::vector<std::vector<int>> &, const std::vector<std::array<int, 3>> &);
-  bool inside(int, const double *, const TLSPH::Vec3 &) const;
-  TLSPH::Vec3 surface_normal(int, const double *, const TLSPH::Vec3 &) const;
   void contact(int);
   void apply(const std::vector<std::pair<int, double>> &, const TLSPH::Vec3 &);
   void blend_weights(std::vector<std::pair<int, double>> &, double) const;

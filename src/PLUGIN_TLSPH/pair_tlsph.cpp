@@ -103,8 +103,46 @@ void PairTLSPH::settings(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
+   strength table: rank 0 reads and checks the CSV file, every rank gets the table
+------------------------------------------------------------------------- */
+
+FlowTable PairTLSPH::read_flow_table(const std::string &path)
+{
+  std::string msg;
+  std::vector<double> flat;
+  if (comm->me == 0) {
+    try {
+      flat = FlowTable::read_csv(path).pack();
+    } catch (std::exception &e) {
+      msg = e.what();
+    }
+  }
+  int len[2] = {(int) msg.size(), (int) flat.size()};
+  MPI_Bcast(len, 2, MPI_INT, 0, world);
+  if (len[0] > 0) {
+    msg.resize(len[0]);
+    MPI_Bcast(&msg[0], len[0], MPI_CHAR, 0, world);
+    error->all(FLERR, "Pair tlsph strength table: {}", msg);
+  }
+  flat.resize(len[1]);
+  MPI_Bcast(flat.data(), len[1], MPI_DOUBLE, 0, world);
+  FlowTable t = FlowTable::unpack(flat.data(), flat.size());
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "pair tlsph: flow stress table '{}': {} strains ({:.6g} to {:.6g}), {} "
+                   "strain rates ({:.6g} to {:.6g}), {} temperatures ({:.6g} to {:.6g})\n",
+                   path, t.size(FlowTable::STRAIN), t.lowest(FlowTable::STRAIN),
+                   t.highest(FlowTable::STRAIN), t.size(FlowTable::RATE),
+                   std::exp(t.lowest(FlowTable::RATE)), std::exp(t.highest(FlowTable::RATE)),
+                   t.size(FlowTable::TEMPERATURE), t.lowest(FlowTable::TEMPERATURE),
+                   t.highest(FlowTable::TEMPERATURE));
+  return t;
+}
+
+/* ----------------------------------------------------------------------
    pair_coeff I I rho0 R E E nu NU [skr S] [eos log|linear]
-              [strength elastic | j2 sigma_y H | johnson_cook A B n C epsdot0 T0 Tmelt m]
+              [strength elastic | j2 sigma_y H | johnson_cook A B n C epsdot0 T0 Tmelt m |
+                        table file.csv]
               [viscosity q1 q2 [switch]] [hourglass Hg [elastic]]
 ------------------------------------------------------------------------- */
 
@@ -133,6 +171,7 @@ void PairTLSPH::coeff(int narg, char **arg)
     return arg_number(lmp, "pair_coeff tlsph", what, arg[k]);
   };
   bool have_rho = false, have_E = false, have_nu = false;
+  std::string table_file;
   int k = 2;
   while (k < narg) {
     const std::string key = arg[k];
@@ -177,8 +216,15 @@ void PairTLSPH::coeff(int narg, char **arg)
         if (m.jc_epsdot0 <= 0.0) error->all(FLERR, "Pair tlsph johnson_cook epsdot0 must be > 0");
         if (m.jc_Tmelt <= m.jc_T0) error->all(FLERR, "Pair tlsph johnson_cook Tmelt must be > T0");
         k += 10;
+      } else if (s == "table") {
+        if (k + 2 >= narg) error->all(FLERR, "Pair tlsph: missing file name for strength table");
+        m.strength = StrengthKind::TABLE;
+        table_file = arg[k + 2];
+        m.table = std::make_shared<const FlowTable>(read_flow_table(table_file));
+        k += 3;
       } else
-        error->all(FLERR, "Pair tlsph strength '{}' unknown; expected elastic, j2 or johnson_cook",
+        error->all(FLERR,
+                   "Pair tlsph strength '{}' unknown; expected elastic, j2, johnson_cook or table",
                    s);
     } else if (key == "temperature") {
       m.T_init = num(k + 1, "temperature");
@@ -238,8 +284,15 @@ void PairTLSPH::coeff(int narg, char **arg)
     error->all(FLERR, "Pair tlsph nu must be in (-1, 0.5), got {}", m.nu);
   if (m.skr <= 1.0) error->all(FLERR, "Pair tlsph skr must be > 1, got {}", m.skr);
   if (!m.T_given) m.T_init = (m.strength == StrengthKind::JOHNSON_COOK) ? m.jc_T0 : 0.0;
+  if (m.strength == StrengthKind::TABLE && !m.T_given && m.table->size(FlowTable::TEMPERATURE) > 1)
+    error->all(FLERR,
+               "Pair tlsph strength table '{}': the table's flow stress depends on temperature "
+               "({:.6g} to {:.6g}); give the initial temperature with temperature T",
+               table_file, m.table->lowest(FlowTable::TEMPERATURE),
+               m.table->highest(FlowTable::TEMPERATURE));
   if (m.heat_beta > 0.0 && m.strength == StrengthKind::ELASTIC)
-    error->all(FLERR, "Pair tlsph heating needs a plastic strength model (j2 or johnson_cook)");
+    error->all(FLERR, "Pair tlsph heating needs a plastic strength model (j2, johnson_cook or "
+                      "table)");
   m.derive();
   m.set = true;
   for (int i = ilo; i <= ihi; i++) {
@@ -1117,7 +1170,7 @@ double PairTLSPH::damping_dt_limit(const Mat3 &damp, double mi)
 ------------------------------------------------------------------------- */
 
 static constexpr int RESTART_MAGIC = 0x544c5348;    // "TLSH"
-static constexpr int RESTART_VERSION = 2;
+static constexpr int RESTART_VERSION = 3;    // 3: flow stress tables; 2 is read too
 
 template <class T> static double to_double(const T &x)
 {
@@ -1154,6 +1207,12 @@ void PairTLSPH::write_restart(FILE *fp)
   for (int i = 1; i <= atom->ntypes; i++)
     mat[i].each_coefficient([&](const char *, auto &x) { val.push_back(to_double(x)); });
   fwrite(val.data(), sizeof(double), val.size(), fp);
+  for (int i = 1; i <= atom->ntypes; i++) {    // the flow stress tables, per type
+    const std::vector<double> flat = mat[i].table ? mat[i].table->pack() : std::vector<double>();
+    const int n = flat.size();
+    fwrite(&n, sizeof(int), 1, fp);
+    fwrite(flat.data(), sizeof(double), n, fp);
+  }
 }
 
 void PairTLSPH::read_restart(FILE *fp)
@@ -1197,6 +1256,23 @@ void PairTLSPH::read_restart(FILE *fp)
     });
     if (mat[i].set) mat[i].derive();
   }
+  for (int i = 1; i <= n; i++) {    // the flow stress tables (none in a version 2 file)
+    int len = 0;
+    if (comm->me == 0 && restart_version >= 3) utils::sfread(FLERR, &len, sizeof(int), 1, fp, nullptr, error);
+    MPI_Bcast(&len, 1, MPI_INT, 0, world);
+    std::vector<double> flat(len);
+    if (comm->me == 0 && len > 0) utils::sfread(FLERR, flat.data(), sizeof(double), len, fp, nullptr, error);
+    MPI_Bcast(flat.data(), len, MPI_DOUBLE, 0, world);
+    if (len > 0) {
+      try {
+        mat[i].table = std::make_shared<const FlowTable>(FlowTable::unpack(flat.data(), len));
+      } catch (std::exception &e) {
+        error->all(FLERR, "Pair tlsph: {}", e.what());
+      }
+    }
+    if (mat[i].strength == StrengthKind::TABLE && !mat[i].table)
+      error->all(FLERR, "Pair tlsph: the restart file has no flow stress table for type {}", i);
+  }
   for (int i = 0; i <= n; i++)
     for (int j = 0; j <= n; j++) setflag[i][j] = (i > 0 && j > 0 && mat[i].set && mat[j].set);
 }
@@ -1213,17 +1289,18 @@ void PairTLSPH::read_restart_settings(FILE *fp)
   int head[3] = {0, 0, 0};
   if (comm->me == 0) {
     utils::sfread(FLERR, head, sizeof(int), 3, fp, nullptr, error);
-    if (head[0] == RESTART_MAGIC && head[1] == RESTART_VERSION)
+    if (head[0] == RESTART_MAGIC && (head[1] == 2 || head[1] == RESTART_VERSION))
       utils::sfread(FLERR, &cut_factor, sizeof(double), 1, fp, nullptr, error);
   }
   MPI_Bcast(head, 3, MPI_INT, 0, world);
-  if (head[0] != RESTART_MAGIC || head[1] != RESTART_VERSION)
+  if (head[0] != RESTART_MAGIC || (head[1] != 2 && head[1] != RESTART_VERSION))
     error->all(FLERR,
                "Pair tlsph: the restart file's pair section has layout version {}, this plugin "
-               "reads version {}; rerun from the input with this plugin version",
+               "reads versions 2 to {}; rerun from the input with this plugin version",
                head[0] == RESTART_MAGIC ? head[1] : 1, RESTART_VERSION);
   MPI_Bcast(&cut_factor, 1, MPI_DOUBLE, 0, world);
   kernel.kind = static_cast<KernelKind>(head[2]);
+  restart_version = head[1];
 }
 
 double PairTLSPH::memory_usage()

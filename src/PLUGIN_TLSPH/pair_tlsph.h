@@ -79,6 +79,7 @@ class PairTLSPH : public Pair {
   bool bodies_by_molecule;
   TLSPH::Kernel kernel;
   std::vector<TLSPH::Material> mat;    // per type, 1-based
+  int restart_version = 0;             // layout of the restart file being read
   class NeighList *list_build;         // occasional full list used to build partners
   int tally_requested;
   bool seed_hg;    // this force computation built the partners (no last hourglass force)
@@ -106,6 +107,7 @@ class PairTLSPH : public Pair {
   double reset_up, reset_length;
   int nmax_trip;
   void report_bad(const std::vector<tagint> &, const char *);
+  TLSPH::FlowTable read_flow_table(const std::string &);
   double support_radius(int i) const;
   std::vector<double> l0_local;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
   bool spacing_stale;

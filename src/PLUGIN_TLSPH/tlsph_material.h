@@ -8,23 +8,26 @@
 #ifndef TLSPH_MATERIAL_H
 #define TLSPH_MATERIAL_H
 
+#include "tlsph_flow_table.h"
 #include "tlsph_tensor.h"
 
 #include <cmath>
+#include <memory>
 
 namespace TLSPH {
 
 enum class EOSKind { LOG, LINEAR };
-enum class StrengthKind { ELASTIC, J2, JOHNSON_COOK };
+enum class StrengthKind { ELASTIC, J2, JOHNSON_COOK, TABLE };
 
 struct Material {
   // common (paper Table 1 names)
   double rho0 = 0.0, E = 0.0, nu = 0.0, skr = 2.01;
   EOSKind eos = EOSKind::LOG;
-  // strength: J2 with linear hardening (sigma_y, H) or Johnson-Cook
+  // strength: J2 with linear hardening (sigma_y, H), Johnson-Cook, or a flow stress table
   StrengthKind strength = StrengthKind::ELASTIC;
   double sigma_y = 0.0, H = 0.0;
   double jc_A = 0, jc_B = 0, jc_n = 1, jc_C = 0, jc_epsdot0 = 1, jc_T0 = 0, jc_Tmelt = 1, jc_m = 1;
+  std::shared_ptr<const FlowTable> table;    // strength table (restart: its own section)
   // temperature: initial value, plastic heating dT = beta sigma_y d(eps_p) / (rho cp)
   double T_init = 0.0, heat_beta = 0.0, heat_cp = 0.0;
   bool T_given = false;
@@ -94,6 +97,7 @@ inline double eos_energy(const Material &m, double J)
 inline double yield_stress(const Material &m, double epsp, double epsdot, double T)
 {
   if (m.strength == StrengthKind::J2) return m.sigma_y + m.H * epsp;    // Eq. 23 integrated
+  if (m.strength == StrengthKind::TABLE) return m.table->stress(epsp, epsdot, T);
   // Johnson-Cook: (A + B eps^n)(1 + C ln(epsdot/epsdot0))(1 - T*^m)
   double y = m.jc_A + m.jc_B * std::pow(std::max(epsp, 0.0), m.jc_n);
   if (m.jc_C != 0.0 && epsdot > m.jc_epsdot0) y *= 1.0 + m.jc_C * std::log(epsdot / m.jc_epsdot0);
@@ -105,9 +109,10 @@ inline double yield_stress(const Material &m, double epsp, double epsdot, double
 }
 
 // hardening slope d sigma_y / d epsp used in the radial return denominator
-inline double hardening_slope(const Material &m, double epsp)
+inline double hardening_slope(const Material &m, double epsp, double epsdot, double T)
 {
   if (m.strength == StrengthKind::J2) return m.H;
+  if (m.strength == StrengthKind::TABLE) return m.table->slope(epsp, epsdot, T);
   if (m.jc_B == 0.0) return 0.0;
   const double e = std::max(epsp, 1.0e-8);
   return m.jc_B * m.jc_n * std::pow(e, m.jc_n - 1.0);
@@ -124,7 +129,9 @@ inline double update_deviator(const Material &m, const Mat3 &d, double dt, Mat3 
   const double svm = std::sqrt(1.5 * s.squaredNorm());
   const double sy = yield_stress(m, epsp, epsdot_old, T);
   if (svm <= sy) return 0.0;
-  const double deps = (svm - sy) / (3.0 * m.G + hardening_slope(m, epsp));    // Eq. 21
+  // Eq. 21; a softening table's slope is kept above -2G so that the step stays a return
+  const double H = std::max(hardening_slope(m, epsp, epsdot_old, T), -2.0 * m.G);
+  const double deps = (svm - sy) / (3.0 * m.G + H);
   const double sy_new = yield_stress(m, epsp + deps, epsdot_old, T);           // Eq. 22-23
   s *= sy_new / svm;                                                           // Eq. 24-25
   return deps;

@@ -10,10 +10,9 @@ BETA, CP, RHO = 0.9, 460.0, 7.7e-6
 RATE, STEPS, DT = 1.0, 5000, 1e-4    # log strain rate 1/ms = 1000/s, to eps 0.5
 
 
-def run(tmp_path, heating):
-    coeff = (STEEL + f" skr 2.01 strength johnson_cook {A} {B} {N} {C} {EPS0} {T0} {TM} {M}"
-             + (f" heating {BETA} {CP}" if heating else ""))
-    script = header(box="0 5 0 5 0 5", coeff=coeff) + f"""
+# the isochoric uniaxial stretch at the log strain rate RATE, imposed on every particle
+# (its position at the start stored in fix x0)
+STRETCH = f"""
 fix x0 all store/state 0 x y z
 variable lam equal "exp({RATE}*time)"
 variable dx atom "(v_lam-1)*f_x0[1]"
@@ -23,6 +22,13 @@ variable vx atom "{RATE}*v_lam*f_x0[1]"
 variable vy atom "-0.5*{RATE}/sqrt(v_lam)*f_x0[2]"
 variable vz atom "-0.5*{RATE}/sqrt(v_lam)*f_x0[3]"
 fix m all move variable v_dx v_dy v_dz v_vx v_vy v_vz
+"""
+
+
+def run(tmp_path, heating):
+    coeff = (STEEL + f" skr 2.01 strength johnson_cook {A} {B} {N} {C} {EPS0} {T0} {TM} {M}"
+             + (f" heating {BETA} {CP}" if heating else ""))
+    script = header(box="0 5 0 5 0 5", coeff=coeff) + STRETCH + f"""
 compute s all tlsph/stress
 compute en all tlsph/energy
 variable wp equal c_en[3]

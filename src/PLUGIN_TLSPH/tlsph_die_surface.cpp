@@ -1,0 +1,262 @@
+/* ----------------------------------------------------------------------
+   TLSPH plugin: the surface of a rigid die (see tlsph_die_surface.h)
+------------------------------------------------------------------------- */
+
+#include "tlsph_die_surface.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace TLSPH {
+
+static constexpr double COS_CREASE = 0.7071067811865476;    // cos 45 deg: an edge of the die
+static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
+
+void DieSurface::place(Mesh m, double scale, const Vec3 &axis, double angle, const Vec3 &shift)
+{
+  mesh_ = std::move(m);
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(angle * M_PI / 180.0, axis.normalized()).toRotationMatrix();
+  for (Vec3 &v : mesh_.vertices) v = rot * (scale * v) + shift;
+  const int nf = mesh_.faces.size();
+  area_.resize(nf);
+  area_total_ = 0.0;
+  for (int f = 0; f < nf; f++) {
+    const auto &t = mesh_.faces[f];
+    const Vec3 &a = mesh_.vertices[t[0]], &b = mesh_.vertices[t[1]], &c = mesh_.vertices[t[2]];
+    area_[f] = 0.5 * (b - a).cross(c - a).norm();
+    area_total_ += area_[f];
+  }
+  smooth_ = sides_ = false;
+  index_ = TriangleIndex();
+  index_lo_ = Vec3::Constant(1.0e300);
+  index_hi_ = Vec3::Constant(-1.0e300);
+}
+
+Vec3 DieSurface::lower() const
+{
+  Vec3 lo = Vec3::Constant(1.0e300);
+  for (const Vec3 &v : mesh_.vertices) lo = lo.cwiseMin(v);
+  return lo;
+}
+
+Vec3 DieSurface::upper() const
+{
+  Vec3 hi = Vec3::Constant(-1.0e300);
+  for (const Vec3 &v : mesh_.vertices) hi = hi.cwiseMax(v);
+  return hi;
+}
+
+// the mesh's faces around each vertex and across each edge: the face normals
+// (right-hand winding), and what the surface load and an oriented die need of them
+int DieSurface::analyse(bool smooth, bool sides)
+{
+  smooth_ = smooth;
+  sides_ = sides;
+  const int nf = mesh_.faces.size();
+  face_normal_.resize(nf);
+  std::vector<std::vector<int>> at_vertex(mesh_.vertices.size());
+  for (int f = 0; f < nf; f++) {
+    const auto &t = mesh_.faces[f];
+    face_normal_[f] = (mesh_.vertices[t[1]] - mesh_.vertices[t[0]])
+                         .cross(mesh_.vertices[t[2]] - mesh_.vertices[t[0]])
+                         .normalized();
+    for (int k = 0; k < 3; k++) at_vertex[t[k]].push_back(f);
+  }
+  // across[f][k]: the face on the other side of the edge opposite corner k, -1 where the
+  // edge has one face only or more than two (the mesh's boundary); flipped: faces that run
+  // a shared edge the same way, i.e. are wound against each other
+  std::vector<std::array<int, 3>> across(nf);
+  int flipped = 0;
+  for (int f = 0; f < nf; f++)
+    for (int k = 0; k < 3; k++) {
+      const int v1 = mesh_.faces[f][(k + 1) % 3], v2 = mesh_.faces[f][(k + 2) % 3];
+      int other = -1, count = 0;
+      for (int g : at_vertex[v1]) {
+        if (g == f) continue;
+        const auto &u = mesh_.faces[g];
+        for (int m = 0; m < 3; m++)
+          if (u[m] == v2) {
+            other = g;
+            count++;
+            if (u[(m + 2) % 3] == v1) flipped++;    // g also runs v1 -> v2
+          }
+      }
+      across[f][k] = count == 1 ? other : -1;
+    }
+  if (smooth_) smooth_normals(at_vertex, across);
+  if (sides_) side_normals(at_vertex, across);
+  return flipped / 2;    // each such edge was counted from both its faces
+}
+
+// corner normals of every face: at each vertex, the area-weighted mean of the normals of
+// the faces there within CREASE of the face's own; and the creases: the edges whose faces
+// are further apart (or that have one face only), and the corners on them (what surface
+// yes interpolates, and where it takes the closest-point direction instead)
+void DieSurface::smooth_normals(const std::vector<std::vector<int>> &at_vertex,
+                                 const std::vector<std::array<int, 3>> &across)
+{
+  const int nf = mesh_.faces.size();
+  corner_normal_.resize(nf);
+  crease_.assign(nf, 0);
+  std::vector<char> on_crease(mesh_.vertices.size(), 0);
+  for (int f = 0; f < nf; f++)
+    for (int k = 0; k < 3; k++) {
+      Vec3 sum = Vec3::Zero();
+      for (int g : at_vertex[mesh_.faces[f][k]])
+        if (face_normal_[g].dot(face_normal_[f]) > COS_CREASE) sum += area_[g] * face_normal_[g];
+      corner_normal_[f][k] = sum.normalized();
+      const int g = across[f][k];
+      if (g < 0 || face_normal_[g].dot(face_normal_[f]) <= COS_CREASE) {
+        crease_[f] |= 1 << k;
+        on_crease[mesh_.faces[f][(k + 1) % 3]] = on_crease[mesh_.faces[f][(k + 2) % 3]] = 1;
+      }
+    }
+  for (int f = 0; f < nf; f++)
+    for (int k = 0; k < 3; k++)
+      if (on_crease[mesh_.faces[f][k]]) crease_[f] |= 8 << k;
+}
+
+// the normals that tell the die's outside from its inside at a closest point (Baerentzen
+// and Aanaes, IEEE TVCG 11, 2005): the face's own in its interior, the mean of the two
+// faces' on an edge, the faces' angle-weighted mean at a vertex. Zero on the mesh's
+// boundary, where the die has no inside.
+void DieSurface::side_normals(const std::vector<std::vector<int>> &at_vertex,
+                               const std::vector<std::array<int, 3>> &across)
+{
+  const int nf = mesh_.faces.size(), nv = mesh_.vertices.size();
+  edge_side_.resize(nf);
+  vertex_side_.assign(nv, Vec3::Zero());
+  std::vector<char> boundary(nv, 0);
+  for (int f = 0; f < nf; f++)
+    for (int k = 0; k < 3; k++) {
+      const int g = across[f][k];
+      edge_side_[f][k] = g < 0 ? Vec3::Zero() : Vec3(face_normal_[f] + face_normal_[g]);
+      if (g < 0) boundary[mesh_.faces[f][(k + 1) % 3]] = boundary[mesh_.faces[f][(k + 2) % 3]] = 1;
+    }
+  for (int v = 0; v < nv; v++) {
+    if (boundary[v]) continue;
+    for (int f : at_vertex[v]) {
+      const auto &t = mesh_.faces[f];
+      const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+      const Vec3 e1 = mesh_.vertices[t[(k + 1) % 3]] - mesh_.vertices[v];
+      const Vec3 e2 = mesh_.vertices[t[(k + 2) % 3]] - mesh_.vertices[v];
+      vertex_side_[v] += std::atan2(e1.cross(e2).norm(), e1.dot(e2)) * face_normal_[f];
+    }
+  }
+}
+
+// where on its face a closest point with barycentric coordinates lam lies: returns the
+// number of zero coordinates (0 inside the face, 1 on the edge opposite corner edge, 2 at
+// corner corner)
+static int feature(const double *lam, int &edge, int &corner)
+{
+  int nzero = 0;
+  edge = corner = 0;
+  for (int k = 0; k < 3; k++)
+    if (lam[k] == 0.0) {
+      nzero++;
+      edge = k;
+    } else
+      corner = k;
+  return nzero;
+}
+
+// whether the point p, whose closest point on face f has the barycentric coordinates lam,
+// lies inside the die (oriented yes; never on the mesh's boundary)
+bool DieSurface::inside(int f, const double *lam, const Vec3 &d) const
+{
+  int edge, corner;
+  const int nzero = feature(lam, edge, corner);
+  const Vec3 &side = nzero == 0 ? face_normal_[f]
+      : nzero == 1              ? edge_side_[f][edge]
+                                : vertex_side_[mesh_.faces[f][corner]];
+  return side.dot(d) < 0.0;
+}
+
+// the die's normal at the closest point (barycentric coordinates lam) of face f, on the
+// side the contact pushes to (n): on a crease (the point on a crease edge, or at a corner
+// on one) n itself, which turns continuously around a convex edge and is the same from
+// the faces on either side; else the corner normals interpolated with lam (continuous
+// across the edges of a smooth surface), on the particle's side of the face
+Vec3 DieSurface::surface_normal(int f, const double *lam, const Vec3 &n) const
+{
+  int edge, corner;
+  const int nedge = feature(lam, edge, corner);
+  const unsigned char cr = crease_[f];
+  if ((nedge == 1 && (cr & (1 << edge))) || (nedge >= 2 && (cr & (8 << corner)))) return n;
+  const auto &cn = corner_normal_[f];
+  const Vec3 m = (lam[0] * cn[0] + lam[1] * cn[1] + lam[2] * cn[2]).normalized();
+  return face_normal_[f].dot(n) < 0.0 ? Vec3(-m) : m;
+}
+
+void DieSurface::cover(const Vec3 &lo, const Vec3 &hi, const Vec3 &margin)
+{
+  if ((lo.array() >= index_lo_.array()).all() && (hi.array() <= index_hi_.array()).all()) return;
+  index_lo_ = lo - margin;
+  index_hi_ = hi + margin;
+  std::vector<TriangleIndex::Triangle> mine;
+  for (int f = 0; f < (int) mesh_.faces.size(); f++) {
+    const auto &t = mesh_.faces[f];
+    const Vec3 &a = mesh_.vertices[t[0]], &b = mesh_.vertices[t[1]], &c = mesh_.vertices[t[2]];
+    const Vec3 tlo = a.cwiseMin(b).cwiseMin(c), thi = a.cwiseMax(b).cwiseMax(c);
+    if ((thi.array() >= index_lo_.array()).all() && (tlo.array() <= index_hi_.array()).all())
+      mine.push_back({a, b, c, f});
+  }
+  index_.build(std::move(mine));
+}
+
+/* ----------------------------------------------------------------------
+   contacts of a particle at p (die frame) with search distance R: every face closer
+   than R, nearest first, except a face whose closest point is not in front of an
+   already accepted contact plane (the shared edge of a flat or convex pair of faces) or
+   whose normal is within 30 degrees of an accepted one (facets of one curved surface)
+------------------------------------------------------------------------- */
+
+void DieSurface::find_contacts(const Vec3 &p, double R, std::vector<Contact> &cand,
+                               std::vector<Contact> &accepted) const
+{
+  cand.clear();
+  accepted.clear();
+  index_.query(p, R, [&](const TriangleIndex::Triangle &t) {
+    Contact c;
+    c.cp = closest_point_on_triangle(p, t.a, t.b, t.c, c.lam);
+    const Vec3 d = p - c.cp;
+    c.dist = c.gap = d.norm();
+    if (!(c.dist < R)) return;
+    c.n = c.dist > 1.0e-12 * R ? Vec3(d / c.dist) : (t.b - t.a).cross(t.c - t.a).normalized();
+    c.face = t.id;
+    cand.push_back(c);
+  });
+  std::sort(cand.begin(), cand.end(), [](const Contact &u, const Contact &v) {
+    return u.dist < v.dist || (u.dist == v.dist && u.face < v.face);
+  });
+  // the die's side is a property of the point, told at its closest point on the whole
+  // mesh (a further face's closest point on an edge can lie behind that edge from a point
+  // outside the die); a centre inside is pushed out the way it came in
+  if (sides_ && !cand.empty() && inside(cand[0].face, cand[0].lam, p - cand[0].cp)) {
+    cand[0].n = -cand[0].n;
+    cand[0].gap = -cand[0].dist;
+  }
+  for (Contact &c : cand) c.nf = smooth_ ? surface_normal(c.face, c.lam, c.n) : c.n;
+  const double tol = 1.0e-9 * R;
+  for (const Contact &c : cand) {
+    bool keep = true;
+    for (const Contact &a : accepted)
+      if (a.n.dot(c.cp - a.cp) <= tol || a.n.dot(c.n) > COS_SAME_FACE) keep = false;
+    if (keep) accepted.push_back(c);
+  }
+}
+
+double DieSurface::memory_usage() const
+{
+  double bytes = (double) mesh_.faces.size() * (sizeof(mesh_.faces[0]) + sizeof(double));
+  bytes += (double) (mesh_.vertices.size() + face_normal_.size() + vertex_side_.size()) * sizeof(Vec3);
+  bytes += (double) index_.triangles().size() * sizeof(TriangleIndex::Triangle) * 2;
+  bytes += (double) (corner_normal_.size() + edge_side_.size()) * sizeof(corner_normal_[0]);
+  bytes += (double) crease_.size();
+  return bytes;
+}
+
+}    // namespace TLSPH
