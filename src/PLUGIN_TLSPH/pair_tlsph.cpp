@@ -915,19 +915,22 @@ int PairTLSPH::body_of(int i) const
   return bodies_by_molecule ? static_cast<int>(atom->molecule[i]) : 0;
 }
 
-// F of particle i in the current configuration, Eq. 8
+// F of particle i in the current configuration, Eq. 8 (the step's kinematics stage)
 bool PairTLSPH::deformation(int i, Mat3 &F) const
 {
-  double **x = atom->x;
-  const Vec3 xi(x[i][0], x[i][1], x[i][2]);
-  F.setZero();
-  for (int p = 0; p < state->npartner[i]; p++) {
-    const int j = state->jlocal[i][p];
-    const double *g = state->bond[i] + p * NBOND + BCol::B_G;
-    F.noalias() += (Vec3(x[j][0], x[j][1], x[j][2]) - xi) * Vec3(g[0], g[1], g[2]).transpose();
-  }
-  if (domain->dimension == 2) F(2, 2) = 1.0;
+  Kinematics k;
+  std::vector<int> none;
+  kinematics<0>(i, k, nullptr, nullptr, none);
+  F = k.F;
   return F.determinant() > 0.0;
+}
+
+// EOS pressure of particle i at det F = J since the last reset, from its total volume
+// ratio J V0 / V_init
+double PairTLSPH::pressure(int i, double J) const
+{
+  const double *st = state->state[i];
+  return eos_pressure(mat[atom->type[i]], J * st[Col::VOL0] / st[Col::VOLINIT]);
 }
 
 // x_i + F_i d with F_i = sum_j x_ij (x) g_ij (Eq. 8): w_j = g_ij . d, w_i = 1 - sum_j w_j
@@ -953,9 +956,7 @@ Mat3 PairTLSPH::cauchy_stress(int i, const Mat3 &F) const
   Mat3 R, U;
   const double J = F.determinant();
   if (!(J > 0.0) || !polar_decomposition(F, R, U)) return Mat3::Zero();
-  const double *st = state->state[i];
-  const double p = eos_pressure(mat[atom->type[i]], J * st[Col::VOL0] / st[Col::VOLINIT]);
-  return TLSPH::cauchy_stress(R, sym_from6(&st[Col::SDEV]), p);
+  return TLSPH::cauchy_stress(R, sym_from6(&state->state[i][Col::SDEV]), pressure(i, J));
 }
 
 // hourglass error of particle i (Eq. 16-17, this side): the mean of |F X_ij - x_ij| / |X_ij|
@@ -976,169 +977,218 @@ double PairTLSPH::hourglass_error(int i, const Mat3 &F) const
   return den > 0.0 ? num / den : 0.0;
 }
 
+/* ----------------------------------------------------------------------
+   the step of one particle in three stages: kinematics (Eq. 8-9), the constitutive update
+   (Eq. 10-11, 19-25) and the bond forces (Eq. 12 plus the enabled effects, Eq. 13-18).
+   FL, the effects the step evaluates, is a template argument: an effect no type asks for
+   is compiled out of the loop. (Forcing the stages inline, always_inline, made the bench
+   scene execute 11 % more instructions; as the compiler leaves them, 0.5 % fewer than the
+   loop written in one piece.)
+------------------------------------------------------------------------- */
+
+// Eq. 8-9: F and F-dot of particle i from its corrected gradients; on the way, what the
+// enabled effects need of its bonds: the separations and relative velocities (VISC, HG),
+// the largest change of a bond's separation (TRIP), the bonds that fail (FAIL)
+template <int FL>
+void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
+                           std::vector<int> &gone) const
+{
+  using CMap3 = Eigen::Map<const Vec3>;
+  // x, v as flat arrays (LAMMPS allocates each as one block): one load less per partner
+  const double *x0 = atom->x[0], *v0 = atom->v[0];
+  const Vec3 xi = CMap3(x0 + 3 * i), vi = CMap3(v0 + 3 * i);
+  const int n = state->npartner[i];
+  const int *jl = state->jlocal[i];
+  const double *bd = state->bond[i];
+  double **st = state->state;
+  const Material &m = mat[atom->type[i]];
+  k.F.setZero();
+  k.Fd.setZero();
+  k.trip2 = 0.0;
+  for (int p = 0; p < n; p++) {
+    const int j = jl[p];
+    const double *b = bd + p * NBOND;
+    const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
+    const Vec3 dx = CMap3(x0 + 3 * j) - xi;
+    const Vec3 dv = CMap3(v0 + 3 * j) - vi;
+    k.F.noalias() += dx * g.transpose();
+    k.Fd.noalias() += dv * g.transpose();
+    if (FL & (VISC | HG)) {
+      sep[p] = dx;
+      rel[p] = dv;
+    }
+    if (FL & (TRIP | FAIL)) {
+      const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
+      if (FL & TRIP)    // reset trigger: change of the pair separation
+        k.trip2 = std::max(k.trip2, (dx - dX).squaredNorm());
+      if (FL & FAIL) {    // separation: stretch or plastic strain of either side
+        const Material &mj = mat[atom->type[j]];
+        if ((m.fail_stretch > 0.0 && dx.norm() > (1.0 + m.fail_stretch) * dX.norm()) ||
+            (m.fail_plastic > 0.0 && st[i][Col::EPSP] > m.fail_plastic) ||
+            (mj.fail_plastic > 0.0 && st[j][Col::EPSP] > mj.fail_plastic))
+          gone.push_back(p);
+      }
+    }
+  }
+  if (domain->dimension == 2) k.F(2, 2) = 1.0;
+}
+
+// Eq. 10-11 and 19-25 for particle i at the kinematics k: the rotation R of F = R U, the
+// unrotated rate of deformation, the deviatoric update with radial return (history moves
+// only when advance), the EOS pressure, the Cauchy stress and A = V_i P_i; the plastic
+// and stored energies where an output asks. False for an inverted particle (det F <= 0).
+template <int FL>
+bool PairTLSPH::constitutive(int i, const Kinematics &k, bool advance, Constitutive &c)
+{
+  const Material &m = mat[atom->type[i]];
+  double *st = state->state[i];
+  const double J = k.F.determinant();
+  Mat3 U;
+  if (!(J > 0.0) || !polar_decomposition(k.F, c.R, U)) return false;
+  const Mat3 Finv = k.F.inverse();
+  const double vol0 = st[Col::VOL0];
+  const double p_eos = pressure(i, J);
+  c.J = J;
+  c.L = k.Fd * Finv;
+  c.s = sym_from6(&st[Col::SDEV]);
+  if (advance) {
+    const double dt = update->dt;
+    const Mat3 d = c.R.transpose() * (0.5 * (c.L + c.L.transpose())) * c.R;
+    const double deps = update_deviator(m, d, dt, c.s, st[Col::EPSP], st[Col::EPSP_RATE], st[Col::TEMP]);
+    sym_to6(c.s, &st[Col::SDEV]);
+    st[Col::EPSP] += deps;
+    st[Col::EPSP_RATE] = deps / dt;
+    if (deps > 0.0) {
+      const double wp = std::sqrt(1.5 * c.s.squaredNorm()) * deps;    // per current volume
+      if (m.heat_beta > 0.0) {
+        const double mi = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+        st[Col::TEMP] += m.heat_beta * wp * J * vol0 / (mi * m.heat_cp);
+      }
+      if (FL & OUT) state->tally.plastic += wp * J * vol0;
+    }
+  }
+  const Mat3 sigma = TLSPH::cauchy_stress(c.R, c.s, p_eos);    // Eq. 19
+  c.A = (vol0 * J) * sigma * Finv.transpose();                  // V_i P_i
+  c.e = 0.0;    // stored elastic energy of i, when an output or tally needs it
+  if ((FL & OUT) || eflag_either) {
+    c.e = elastic_energy(m, c.s, J, vol0, st[Col::VOLINIT]);
+    if (FL & OUT) state->tally.elastic += c.e;
+    if (eflag_global) eng_vdwl += c.e;
+    if (eflag_atom) eatom[i] += c.e;
+  }
+  return true;
+}
+
+// Eq. 12 and the enabled effects: the force of each bond of particle i on i and its
+// partner (the stress term A g_ij, viscosity Eq. 13-14, hourglass control Eq. 16-18);
+// damp gets sum_j c_ij e_ij (x) e_ij of the velocity-damping forces where the time step
+// limit is measured
+template <int FL>
+void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, const Vec3 *sep,
+                            const Vec3 *rel, bool advance, Mat3 &damp)
+{
+  const Material &m = mat[atom->type[i]];
+  const double *rmass = atom->rmass, *mass = atom->mass;
+  const int *type = atom->type;
+  double *f0 = atom->f[0];
+  double **st = state->state;
+  const int n = state->npartner[i];
+  const int *jl = state->jlocal[i];
+  const double *bd = state->bond[i];
+  const double dt = update->dt, vol0 = st[i][Col::VOL0], J = c.J;
+  const bool damp_dt = damping_requested;
+  const double h = m.skr * l0_local[i];
+  // viscosity of this side, scaled by the switch where the type asks for it
+  const double vsw = ((FL & VISC) && m.visc_switch) ? viscosity_switch(c.L, m.c0, h) : 1.0;
+  const double q1 = vsw * m.q1, q2 = vsw * m.q2;
+  // hourglass: elastic form (Eq. 18) until the particle flows plastically (eps_p above
+  // 1e-3, the switch MACHDYN uses), then the viscous form; or elastic throughout
+  const bool hg_plastic = !m.hg_elastic && st[i][Col::EPSP] > HG_PLASTIC_STRAIN;
+  const double hgc = 0.25 * m.Hg * vol0 * (hg_plastic ? m.rho0 * m.c0 : m.E);
+  Vec3 fi = Vec3::Zero();
+  for (int p = 0; p < n; p++) {
+    const int j = jl[p];
+    const double *b = bd + p * NBOND;
+    const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
+    Vec3 fij = c.A * g;    // Eq. 12, this side's term
+    if (FL & (VISC | HG)) {
+      const Vec3 &dx = sep[p], &dv = rel[p];
+      const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
+      const double r2 = dx.squaredNorm();
+      if (FL & VISC) {
+        const double mj = rmass ? rmass[j] : mass[type[j]];
+        double rate = 0.0;
+        const Vec3 fv = viscosity_force(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0,
+                                        q1, q2, damp_dt ? &rate : nullptr);
+        fij += fv;
+        if ((FL & OUT) && advance) state->tally.viscous += dt * fv.dot(dv);
+        if (damp_dt) damp += rate * dx * dx.transpose();
+      }
+      if (FL & HG) {
+        double rate = 0.0;
+        const Vec3 fh = hg_plastic
+            ? hourglass_viscous_force(k.Fd, dX, dx, dv, r2, hgc * b[BCol::B_WL],
+                                      damp_dt ? &rate : nullptr)
+            : hourglass_force(k.F, dX, dx, r2, hgc * b[BCol::B_WL]);
+        fij += fh;
+        if (damp_dt && hg_plastic) damp += rate * dx * dx.transpose();
+        if (FL & OUT)    // for its work (tally_hourglass_work)
+          for (int d = 0; d < 3; d++) {
+            hgforce[3 * i + d] += fh[d];
+            hgforce[3 * j + d] -= fh[d];
+          }
+      }
+    }
+    fi += fij;
+    Eigen::Map<Vec3>(f0 + 3 * j) -= fij;
+  }
+  Eigen::Map<Vec3>(f0 + 3 * i) += fi;
+}
+
 template <int FL> void PairTLSPH::eval()
 {
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  // x, v, f as flat arrays (LAMMPS allocates each as one block): one load less per partner
-  using CMap3 = Eigen::Map<const Vec3>;
-  const double *x0 = atom->nmax ? x[0] : nullptr, *v0 = atom->nmax ? v[0] : nullptr;
-  double *f0 = atom->nmax ? f[0] : nullptr;
-  const int *type = atom->type, *mask = atom->mask;
+  const int *mask = atom->mask;
   const double *rmass = atom->rmass, *mass = atom->mass;
-  const int nlocal = atom->nlocal, gbit = state->groupbit, dim = domain->dimension;
-  const double dt = update->dt;
+  const int nlocal = atom->nlocal, gbit = state->groupbit;
   const bool advance = !update->setupflag;    // history moves only in real time steps
-  double **st = state->state;
   double dtmin = 1.0e300, dtdamp = 1.0e300;
-  const bool damp_dt = damping_requested;
   std::vector<tagint> bad;
   std::vector<int> gone;
   // this particle's bond separations and relative velocities, gathered once per step
-  constexpr bool PAIRWISE = FL & (VISC | HG);
-  std::vector<Vec3> sep(PAIRWISE ? state->maxpartner : 0), rel(sep.size());
+  std::vector<Vec3> sep((FL & (VISC | HG)) ? state->maxpartner : 0), rel(sep.size());
   bigint nbroken = 0;
   if (FL & OUT) state->tally.elastic = 0.0;
   if ((FL & OUT) && (FL & HG)) hgforce.assign(3 * (nlocal + atom->nghost), 0.0);
 
+  Kinematics k;
+  Constitutive c;
   for (int i = 0; i < nlocal; i++) {
-    const int n = state->npartner[i];
-    if (!(mask[i] & gbit) || n == 0) continue;
-    const Material &m = mat[type[i]];
-    const int *jl = state->jlocal[i];
-    const double *bd = state->bond[i];
-    const Vec3 xi(x[i][0], x[i][1], x[i][2]), vi(v[i][0], v[i][1], v[i][2]);
-
-    // Eq. 8-9: F and F-dot from the corrected gradients
-    Mat3 F = Mat3::Zero(), Fd = Mat3::Zero();
-    double trip2 = 0.0;
+    if (!(mask[i] & gbit) || state->npartner[i] == 0) continue;
+    const Material &m = mat[atom->type[i]];
     if (FL & FAIL) gone.clear();
-    for (int p = 0; p < n; p++) {
-      const int j = jl[p];
-      const double *b = bd + p * NBOND;
-      const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
-      const Vec3 dx = CMap3(x0 + 3 * j) - xi;
-      const Vec3 dv = CMap3(v0 + 3 * j) - vi;
-      F.noalias() += dx * g.transpose();
-      Fd.noalias() += dv * g.transpose();
-      if (PAIRWISE) {
-        sep[p] = dx;
-        rel[p] = dv;
-      }
-      if (FL & (TRIP | FAIL)) {
-        const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
-        if (FL & TRIP)    // reset trigger: change of the pair separation
-          trip2 = std::max(trip2, (dx - dX).squaredNorm());
-        if (FL & FAIL) {    // separation: stretch or plastic strain of either side
-          const Material &mj = mat[type[j]];
-          if ((m.fail_stretch > 0.0 && dx.norm() > (1.0 + m.fail_stretch) * dX.norm()) ||
-              (m.fail_plastic > 0.0 && st[i][Col::EPSP] > m.fail_plastic) ||
-              (mj.fail_plastic > 0.0 && st[j][Col::EPSP] > mj.fail_plastic))
-            gone.push_back(p);
-        }
-      }
-    }
+    kinematics<FL>(i, k, sep.data(), rel.data(), gone);
     const double l0 = l0_local[i];
     if (FL & TRIP) {
       const double hsup = m.skr * l0;
-      tripratio[i] = std::sqrt(trip2) / (reset_length > 0.0 ? reset_length : reset_up * hsup);
+      tripratio[i] = std::sqrt(k.trip2) / (reset_length > 0.0 ? reset_length : reset_up * hsup);
     }
-    if (dim == 2) F(2, 2) = 1.0;
-    const double J = F.determinant();
-    Mat3 R, U;
-    if (!(J > 0.0) || !polar_decomposition(F, R, U)) {
+    if (!constitutive<FL>(i, k, advance, c)) {
       bad.push_back(atom->tag[i]);
       continue;    // no stress force from an inverted particle; counted and reported
     }
-    const Mat3 Finv = F.inverse();
-    const double vol0 = st[i][Col::VOL0];
-    const double Jtot = J * vol0 / st[i][Col::VOLINIT];
-    const double p_eos = eos_pressure(m, Jtot);
-
-    const double mi = rmass ? rmass[i] : mass[type[i]];
-
-    // Eq. 10-11 and 19-25: unrotated rate, deviatoric update, radial return
-    Mat3 s = sym_from6(&st[i][Col::SDEV]);
-    const Mat3 L = Fd * Finv;
-    if (advance) {
-      const Mat3 d = R.transpose() * (0.5 * (L + L.transpose())) * R;
-      const double deps =
-          update_deviator(m, d, dt, s, st[i][Col::EPSP], st[i][Col::EPSP_RATE], st[i][Col::TEMP]);
-      sym_to6(s, &st[i][Col::SDEV]);
-      st[i][Col::EPSP] += deps;
-      st[i][Col::EPSP_RATE] = deps / dt;
-      if (deps > 0.0) {
-        const double wp = std::sqrt(1.5 * s.squaredNorm()) * deps;    // per current volume
-        if (m.heat_beta > 0.0) st[i][Col::TEMP] += m.heat_beta * wp * J * vol0 / (mi * m.heat_cp);
-        if (FL & OUT) state->tally.plastic += wp * J * vol0;
-      }
-    }
-    const Mat3 sigma = TLSPH::cauchy_stress(R, s, p_eos);    // Eq. 19
-    const Mat3 A = (vol0 * J) * sigma * Finv.transpose();                       // V_i P_i
-    double e = 0.0;    // stored elastic energy of i, when an output or tally needs it
-    if ((FL & OUT) || eflag_either) {
-      e = elastic_energy(m, s, J, vol0, st[i][Col::VOLINIT]);
-      if (FL & OUT) state->tally.elastic += e;
-      if (eflag_global) eng_vdwl += e;
-      if (eflag_atom) eatom[i] += e;
-    }
-
     // CFL limit of this particle: spacing / (dilatational speed + |v|)
+    const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
     dtmin = std::min(dtmin, l0 / (m.c0 + vi.norm()));
-
-    const double h = m.skr * l0;
-    // viscosity of this side, scaled by the switch where the type asks for it
-    const double vsw = ((FL & VISC) && m.visc_switch) ? viscosity_switch(L, m.c0, h) : 1.0;
-    const double q1 = vsw * m.q1, q2 = vsw * m.q2;
-    // hourglass: elastic form (Eq. 18) until the particle flows plastically (eps_p above
-    // 1e-3, the switch MACHDYN uses), then the viscous form; or elastic throughout
-    const bool hg_plastic = !m.hg_elastic && st[i][Col::EPSP] > HG_PLASTIC_STRAIN;
-    const double hgc = 0.25 * m.Hg * vol0 * (hg_plastic ? m.rho0 * m.c0 : m.E);
-    Mat3 damp = Mat3::Zero();    // sum_j c_ij e_ij (x) e_ij of the velocity-damping forces
-    Vec3 fi = Vec3::Zero();
-    for (int p = 0; p < n; p++) {
-      const int j = jl[p];
-      const double *b = bd + p * NBOND;
-      const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
-      Vec3 fij = A * g;    // Eq. 12, this side's term
-      if (PAIRWISE) {
-        const Vec3 &dx = sep[p], &dv = rel[p];
-        const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
-        const double r2 = dx.squaredNorm();
-        if (FL & VISC) {
-          const double mj = rmass ? rmass[j] : mass[type[j]];
-          double rate = 0.0;
-          const Vec3 fv = viscosity_force(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0,
-                                          q1, q2, damp_dt ? &rate : nullptr);
-          fij += fv;
-          if ((FL & OUT) && advance) state->tally.viscous += dt * fv.dot(dv);
-          if (damp_dt) damp += rate * dx * dx.transpose();
-        }
-        if (FL & HG) {
-          double rate = 0.0;
-          const Vec3 fh = hg_plastic
-              ? hourglass_viscous_force(Fd, dX, dx, dv, r2, hgc * b[BCol::B_WL],
-                                        damp_dt ? &rate : nullptr)
-              : hourglass_force(F, dX, dx, r2, hgc * b[BCol::B_WL]);
-          fij += fh;
-          if (damp_dt && hg_plastic) damp += rate * dx * dx.transpose();
-          if (FL & OUT)    // for its work (tally_hourglass_work)
-            for (int k = 0; k < 3; k++) {
-              hgforce[3 * i + k] += fh[k];
-              hgforce[3 * j + k] -= fh[k];
-            }
-        }
-      }
-      fi += fij;
-      Eigen::Map<Vec3>(f0 + 3 * j) -= fij;
-    }
-    Eigen::Map<Vec3>(f0 + 3 * i) += fi;
-    if ((FL & (VISC | HG)) && damp_dt) dtdamp = std::min(dtdamp, damping_dt_limit(damp, mi));
+    Mat3 damp = Mat3::Zero();
+    bond_forces<FL>(i, k, c, sep.data(), rel.data(), advance, damp);
+    if ((FL & (VISC | HG)) && damping_requested)
+      dtdamp = std::min(dtdamp, damping_dt_limit(damp, rmass ? rmass[i] : mass[atom->type[i]]));
 
     if ((FL & FAIL) && !gone.empty()) {    // the bonds act this step, then separate
       nbroken += gone.size();
       break_bonds(i, gone);
       if (FL & OUT)
-        state->tally.fracture += fracture_energy(i, s, e);
+        state->tally.fracture += fracture_energy(i, c.s, c.e);
     }
   }
   dt_crit = dtmin;

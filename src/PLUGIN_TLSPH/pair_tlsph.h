@@ -57,6 +57,7 @@ class PairTLSPH : public Pair {
   // per-particle fields now, evaluated when an output asks (the step itself stores none)
   bool deformation(int i, TLSPH::Mat3 &F) const;    // F of particle i now (Eq. 8); det F > 0
   TLSPH::Mat3 cauchy_stress(int i, const TLSPH::Mat3 &F) const;    // Eq. 19
+  double pressure(int i, double J) const;    // EOS pressure at det F = J since the reset
   double hourglass_error(int i, const TLSPH::Mat3 &F) const;       // Eq. 16-17
   // weights of the linear extrapolation of particle i's partners to the point at reference
   // offset d from i: x_i + F_i d = sum_k w_k x_k, k = i (first entry) and its partners
@@ -92,6 +93,22 @@ class PairTLSPH : public Pair {
 
   enum { VISC = 1, HG = 2, OUT = 4, TRIP = 8, FAIL = 16 };    // effects a step evaluates
   template <int FL> void eval();
+  // the stages of eval, per particle
+  struct Kinematics {    // Eq. 8-9
+    TLSPH::Mat3 F, Fd;
+    double trip2;        // largest squared change of a bond's separation since the reset
+  };
+  struct Constitutive {    // Eq. 10-11, 19-25
+    TLSPH::Mat3 R, L, s, A;    // rotation, velocity gradient, unrotated deviator, V P
+    double J, e;               // det F, stored elastic energy (where an output asks)
+  };
+  template <int FL>
+  void kinematics(int i, Kinematics &, TLSPH::Vec3 *sep, TLSPH::Vec3 *rel,
+                  std::vector<int> &gone) const;
+  template <int FL> bool constitutive(int i, const Kinematics &, bool advance, Constitutive &);
+  template <int FL>
+  void bond_forces(int i, const Kinematics &, const Constitutive &, const TLSPH::Vec3 *sep,
+                   const TLSPH::Vec3 *rel, bool advance, TLSPH::Mat3 &damp);
   template <size_t... FL> static constexpr auto eval_table(std::index_sequence<FL...>);
   void break_bonds(int i, const std::vector<int> &gone);
   double fracture_energy(int i, const TLSPH::Mat3 &s, double e) const;
