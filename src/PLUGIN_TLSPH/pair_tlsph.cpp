@@ -639,7 +639,7 @@ void PairTLSPH::report_bad(const std::vector<tagint> &ids, const char *what)
 
 template <size_t... FL> constexpr auto PairTLSPH::eval_table(std::index_sequence<FL...>)
 {
-  using Eval = void (PairTLSPH::*)();
+  using Eval = void (PairTLSPH::*)(const std::vector<char> &);
   return std::array<Eval, sizeof...(FL)>{&PairTLSPH::eval<FL>...};
 }
 
@@ -650,15 +650,9 @@ void PairTLSPH::compute(int eflag, int vflag)
   if (!state->built) build_partners();
   else if (neighbor->ago == 0) resolve_partners();
   if (spacing_stale || neighbor->ago == 0) refresh_spacing();    // V0 or atom order changed
-  int fl = tally_requested ? OUT : 0;
+  // the effects each type asks for; the scene's own: the tallies and the reset trigger
+  int fl = tally_requested ? OUT : 0, any = 0;
   bool fail_plastic = false;
-  for (int t = 1; t <= atom->ntypes; t++) {
-    if (mat[t].q1 > 0.0 || mat[t].q2 > 0.0) fl |= VISC;
-    if (mat[t].Hg > 0.0) fl |= HG;
-    if (mat[t].fail_plastic > 0.0 || mat[t].fail_stretch > 0.0) fl |= FAIL;
-    fail_plastic = fail_plastic || mat[t].fail_plastic > 0.0;
-  }
-  if (fail_plastic) comm->forward_comm(this);    // ghosts' plastic strain
   if (reset_up > 0.0 || reset_length > 0.0) {
     fl |= TRIP;
     if (atom->nmax > nmax_trip) {
@@ -667,9 +661,29 @@ void PairTLSPH::compute(int eflag, int vflag)
     }
     for (int i = 0; i < atom->nlocal; i++) tripratio[i] = 0.0;
   }
-  // the step's loops are instantiated for exactly the effects the scene enables
+  std::vector<int> type_fl(atom->ntypes + 1, fl);
+  for (int t = 1; t <= atom->ntypes; t++) {
+    if (mat[t].q1 > 0.0 || mat[t].q2 > 0.0) type_fl[t] |= VISC;
+    if (mat[t].Hg > 0.0) type_fl[t] |= HG;
+    if (mat[t].fail_plastic > 0.0 || mat[t].fail_stretch > 0.0) type_fl[t] |= FAIL;
+    fail_plastic = fail_plastic || mat[t].fail_plastic > 0.0;
+    any |= type_fl[t];
+  }
+  if (fail_plastic) comm->forward_comm(this);    // ghosts' plastic strain
+  // the step's loop, instantiated for exactly the effects a type asks for: one pass per
+  // distinct set over the particles of those types, so a type pays only for its own
+  dt_crit = dt_damp = 1.0e300;
+  if (fl & OUT) state->tally.elastic = 0.0;
+  if ((fl & OUT) && (any & HG)) hgforce.assign(3 * (atom->nlocal + atom->nghost), 0.0);
   static constexpr auto table = eval_table(std::make_index_sequence<32>{});
-  (this->*table[fl])();
+  std::vector<char> done(atom->ntypes + 1, 0), these(atom->ntypes + 1);
+  for (int t = 1; t <= atom->ntypes; t++) {
+    if (done[t]) continue;
+    for (int u = t; u <= atom->ntypes; u++) these[u] = done[u] = type_fl[u] == type_fl[t];
+    for (int u = 1; u < t; u++) these[u] = 0;
+    (this->*table[type_fl[t]])(these);
+  }
+  if ((fl & OUT) && (any & HG)) tally_hourglass_work(!update->setupflag);
   if (consistency_on) consistency_forces();
   if (vflag_fdotr) virial_fdotr_compute();
 }
@@ -1145,7 +1159,7 @@ void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, c
   Eigen::Map<Vec3>(f0 + 3 * i) += fi;
 }
 
-template <int FL> void PairTLSPH::eval()
+template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
 {
   const int *mask = atom->mask;
   const double *rmass = atom->rmass, *mass = atom->mass;
@@ -1156,14 +1170,11 @@ template <int FL> void PairTLSPH::eval()
   std::vector<int> gone;
   // this particle's bond separations and relative velocities, gathered once per step
   std::vector<Vec3> sep((FL & (VISC | HG)) ? state->maxpartner : 0), rel(sep.size());
-  bigint nbroken = 0;
-  if (FL & OUT) state->tally.elastic = 0.0;
-  if ((FL & OUT) && (FL & HG)) hgforce.assign(3 * (nlocal + atom->nghost), 0.0);
 
   Kinematics k;
   Constitutive c;
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & gbit) || state->npartner[i] == 0) continue;
+    if (!(mask[i] & gbit) || state->npartner[i] == 0 || !these[atom->type[i]]) continue;
     const Material &m = mat[atom->type[i]];
     if (FL & FAIL) gone.clear();
     kinematics<FL>(i, k, sep.data(), rel.data(), gone);
@@ -1185,15 +1196,13 @@ template <int FL> void PairTLSPH::eval()
       dtdamp = std::min(dtdamp, damping_dt_limit(damp, rmass ? rmass[i] : mass[atom->type[i]]));
 
     if ((FL & FAIL) && !gone.empty()) {    // the bonds act this step, then separate
-      nbroken += gone.size();
       break_bonds(i, gone);
       if (FL & OUT)
         state->tally.fracture += fracture_energy(i, c.s, c.e);
     }
   }
-  dt_crit = dtmin;
-  dt_damp = dtdamp;
-  if ((FL & OUT) && (FL & HG)) tally_hourglass_work(advance);
+  dt_crit = std::min(dt_crit, dtmin);
+  dt_damp = std::min(dt_damp, dtdamp);
   report_bad(bad, "det F <= 0 (no stress force applied)");
 }
 

@@ -92,7 +92,7 @@ class PairTLSPH : public Pair {
   std::vector<double> hmax_type;      // largest support radius per type
 
   enum { VISC = 1, HG = 2, OUT = 4, TRIP = 8, FAIL = 16 };    // effects a step evaluates
-  template <int FL> void eval();
+  template <int FL> void eval(const std::vector<char> &these);    // the particles of these types
   // the stages of eval, per particle
   struct Kinematics {    // Eq. 8-9
     TLSPH::Mat3 F, Fd;
