@@ -676,11 +676,12 @@ void PairTLSPH::compute(int eflag, int vflag)
   if (fl & OUT) state->tally.elastic = 0.0;
   if ((fl & OUT) && (any & HG)) hgforce.assign(3 * (atom->nlocal + atom->nghost), 0.0);
   static constexpr auto table = eval_table(std::make_index_sequence<32>{});
-  std::vector<char> done(atom->ntypes + 1, 0), these(atom->ntypes + 1);
+  std::vector<char> these(atom->ntypes + 1, 0);
   for (int t = 1; t <= atom->ntypes; t++) {
-    if (done[t]) continue;
-    for (int u = t; u <= atom->ntypes; u++) these[u] = done[u] = type_fl[u] == type_fl[t];
-    for (int u = 1; u < t; u++) these[u] = 0;
+    // a pass for the first type of each set, over every type with that set
+    if (std::find(type_fl.begin() + 1, type_fl.begin() + t, type_fl[t]) != type_fl.begin() + t)
+      continue;
+    for (int u = 1; u <= atom->ntypes; u++) these[u] = type_fl[u] == type_fl[t];
     (this->*table[type_fl[t]])(these);
   }
   if ((fl & OUT) && (any & HG)) tally_hourglass_work(!update->setupflag);

@@ -211,3 +211,34 @@ def test_restart_pair_section_is_read_by_name_and_version(tmp_path):
         assert any("Pair tlsph" in e and says in e for e in r.errors()), r.out[-2000:]
     # (that an untouched file reads every coefficient back is the restart test above)
 
+
+
+def test_types_with_different_effects_give_the_one_type_result(tmp_path):
+    """Effects are chosen per type and each set of effects gets one pass over its types'
+    particles. Three types of one steel, the middle one with a failure criterion no bond
+    reaches (so it takes another pass and nothing else changes), types 1 and 3 sharing a
+    pass: every particle moves as in the one-type block to round-off; a particle visited
+    twice would get its forces twice."""
+    base = header(box="-1 7 -1 7 -1 10", region="0 5 0 5 0 8", coeff=STEEL + " skr 2.01 strength j2 0.5 0.002") + """
+velocity all ramp vz -2 2 z 0 8
+fix int all tlsph/integrate cfl 0.3
+run 300
+dump d all custom 1 out.dump id x y z vx vy vz
+dump_modify d format float %.15g
+run 0
+"""
+    lmp(base, tmp_path / "one")
+    three = base.replace("create_box 1 box", "create_box 3 box").replace(
+        "create_atoms 1 region body", "create_atoms 1 region body\n"
+        "region mid block INF INF INF INF 2.5 5.5\nset region mid type 2\n"
+        "region top block INF INF INF INF 5.5 INF\nset region top type 3").replace(
+        "mass 1 ", "mass * ").replace(
+        "pair_coeff 1 1 " + STEEL + " skr 2.01 strength j2 0.5 0.002",
+        "pair_coeff * * " + STEEL + " skr 2.01 strength j2 0.5 0.002\n"
+        "pair_coeff 2 2 " + STEEL + " skr 2.01 strength j2 0.5 0.002 failure stretch 1e6")
+    assert "create_box 3" in three and "failure stretch" in three and "mass * " in three
+    lmp(three, tmp_path / "three")
+    a, b = read_dump(tmp_path / "one" / "out.dump"), read_dump(tmp_path / "three" / "out.dump")
+    assert np.abs(a["vz"]).max() > 0.5    # the block moved
+    for col in ("x", "y", "z", "vx", "vy", "vz"):
+        np.testing.assert_allclose(b[col], a[col], rtol=0, atol=1e-9 * max(1.0, np.abs(a[col]).max()))
