@@ -20,14 +20,15 @@
    d = -(a / s^2) F_r F_c^T n_f, so that n_f . F_i d = -a;
    delta = a - d_k. With the weights w of that extrapolation, x_s = sum w_j x_j
    (sum w_j = 1), the force is the gradient of U(delta): f kappa w_j n_f on each partner
-   j, f (n - kappa (1 - w_i) n_f) on i, kappa = s phi'(s) / phi(s) (a conservative load
-   on a flat face). For a
+   j, f (n - kappa (1 - w_i) n_f + kappa J^T F_i d) on i, kappa = s phi'(s) / phi(s),
+   J = dn_f/dx_i (n_f turning as the closest point moves over a curved die). For a
    uniform stress these are the nodal forces of the discrete surface integral that pair
    tlsph's forces imply (on a flat face 1.5 on the first particle layer and -0.5 on the
    second): a homogeneous compression is then in equilibrium with the die, which a load
    on the first layer alone is not (that layer unloads elastically and sticks).
-   Energy: the die does work W = sum (F_n + F_n+1)/2 . dD on the particles; the
-   contact forces do sum (F_n + F_n+1)/2 . dx_i on them; the difference is the energy the
+   Energy: the die does work W = sum (F_n + F_n+1)/2 . dD on the particles; the forces
+   it puts on the atoms (partners' shares included) do sum (f_n + f_n+1)/2 . dx_i on
+   them; the difference is the energy the
    contact takes up (stored penalty energy U = sum U(delta_k), normal damping, friction),
    so that W = change of the billet's energy + contact energy.
    Triangles sit in a BVH built in the die frame; a particle at x queries it at x - D(t).
@@ -426,7 +427,7 @@ void FixTLSPHDie::contact(int i)
   const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
   const bool tally = !update->setupflag;
   vsurf = vi;
-  Vec3 Fn = Vec3::Zero();
+  Vec3 Fn = Vec3::Zero(), Fturn = Vec3::Zero(), turn = Vec3::Zero();
   double kn_sum = 0.0;
   bool touching = false;
   for (const Contact &c : accepted) {
@@ -447,11 +448,15 @@ void FixTLSPHDie::contact(int i)
       delta = a - c.gap;
       if (!(delta > 0.0)) continue;
       const Vec3 d = (-a / (s * s)) * (Freset * FcTn);    // n_f . F d = -a
+      const double kappa = s * dphi / phi;
       pair->extrapolation_weights(i, d, wts);
-      blend_weights(wts, s * dphi / phi);    // kappa
+      blend_weights(wts, kappa);
       limit_weights(wts);
       const Vec3 vs = point_velocity(wts);
-      vn += c.nf.dot(vs - vi);
+      // n_f turns as the centre moves over a curved die: da/dx_i = -kappa J^T F d,
+      // J = dn_f/dx_i
+      turn = kappa * (surface.normal_gradient(c).transpose() * (F * d));
+      vn += c.nf.dot(vs - vi) + turn.dot(vi - vel);
       vrel = vs - vel;
     } else if (!(delta > 0.0))
       continue;    // a candidate of the surface load's longer search
@@ -465,7 +470,8 @@ void FixTLSPHDie::contact(int i)
     Fn += f * c.n;
     if (spread) {
       apply(wts, f * c.nf);
-      for (int k = 0; k < 3; k++) fload[3 * i + k] += f * (c.n[k] - c.nf[k]);
+      for (int k = 0; k < 3; k++) fload[3 * i + k] += f * (c.n[k] - c.nf[k] + turn[k]);
+      Fturn += f * turn;
     }
     kn_sum += kn;
     estored += hertz_energy(Ec, R, delta);
@@ -474,7 +480,7 @@ void FixTLSPHDie::contact(int i)
     maxpen = std::max(maxpen, delta);
   }
   if (!touching) {
-    for (int k = 0; k < NCOL; k++) pa[k] = 0.0;
+    for (int k = 0; k < FAPPLIED; k++) pa[k] = 0.0;
     return;
   }
   // the die map counts every face within the contact distance as touched, not only the
@@ -482,7 +488,7 @@ void FixTLSPHDie::contact(int i)
   for (const Contact &c : cand)
     if (c.gap < R) face_touched[c.face] = 1.0;
   const Vec3 Ft = friction(pa + HIST, Fn, kn_sum, vsurf - vel, m, i);
-  const Vec3 Fc = Fn + Ft;
+  const Vec3 Fc = Fn + Ft + Fturn;
   if (spread)
     apply(wfirst, Ft);
   else
@@ -596,20 +602,23 @@ void FixTLSPHDie::post_force(int /*vflag*/)
   if (pair) fload.assign(3 * (atom->nlocal + atom->nghost), 0.0);
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) {
-      for (int k = 0; k < NCOL; k++) peratom[i][k] = 0.0;
+      for (int k = 0; k < FAPPLIED; k++) peratom[i][k] = 0.0;
       continue;
     }
     const double fold[3] = {peratom[i][FX], peratom[i][FX + 1], peratom[i][FX + 2]};
     contact(i);
     if (keep)    // the restart's forces are those the first step pairs with its own
       for (int k = 0; k < 3; k++) peratom[i][FX + k] = fold[k];
-    tally_contact_energy(i, fold);
+    // the die's work on the particles over the step, (F_n + F_n+1)/2 . dD
+    if (!update->setupflag)
+      for (int k = 0; k < 3; k++) econtact += 0.5 * (fold[k] + peratom[i][FX + k]) * step_disp[k];
   }
   if (pair) {    // surface loads: the ghosts' shares to their owners, then onto f
     comm->reverse_comm(this);
     for (int i = 0; i < atom->nlocal; i++)
       for (int k = 0; k < 3; k++) atom->f[i][k] += fload[3 * i + k];
   }
+  tally_contact_energy(keep);
   // work the die does on the particles over the step (trapezoid in the force)
   for (int k = 0; k < 3; k++) {
     work += 0.5 * (fsum[k] + fsum_prev[k]) * step_disp[k];
@@ -621,14 +630,21 @@ void FixTLSPHDie::post_force(int /*vflag*/)
   reduced = fill_reduced = 0;
 }
 
-// energy the contact takes up over the step: the die's work on particle i minus the
-// contact force's work on it, (F_n + F_n+1)/2 . (dD - dx_i), dx_i = dt v(n+1/2) of the
-// point the force acts at
-void FixTLSPHDie::tally_contact_energy(int i, const double *fold)
+// energy the contact takes up over the step: the die's work on the particles (tallied in
+// post_force) minus the work of the forces it put on them, (f_n + f_n+1)/2 . dt v(n+1/2)
+// on every atom (with surface loads the partners carry shares of a particle's load)
+void FixTLSPHDie::tally_contact_energy(bool keep)
 {
-  if (update->setupflag) return;
-  const double *fnew = peratom[i] + FX, dt = update->dt;
-  for (int k = 0; k < 3; k++) econtact += 0.5 * (fold[k] + fnew[k]) * (step_disp[k] - dt * vsurf[k]);
+  const double dt = update->dt;
+  double **v = atom->v;
+  for (int i = 0; i < atom->nlocal; i++) {
+    double *fa = peratom[i] + FAPPLIED;
+    const double *fnew = pair ? &fload[3 * i] : peratom[i] + FX;
+    if (!update->setupflag)
+      for (int k = 0; k < 3; k++) econtact -= 0.5 * dt * (fa[k] + fnew[k]) * v[i][k];
+    if (!keep)    // after a restart the first step pairs the stored forces with its own
+      for (int k = 0; k < 3; k++) fa[k] = fnew[k];
+  }
 }
 
 void FixTLSPHDie::end_of_step()
@@ -808,8 +824,11 @@ void FixTLSPHDie::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  // a record of an older plugin lacks the applied force: the contact force stands in
+  const int ncol = std::min(static_cast<int>(extra[nlocal][m]) - 1, static_cast<int>(NCOL));
   m++;
-  for (int k = 0; k < NCOL; k++) peratom[nlocal][k] = extra[nlocal][m++];
+  for (int k = 0; k < ncol; k++) peratom[nlocal][k] = extra[nlocal][m++];
+  for (int k = ncol; k < NCOL; k++) peratom[nlocal][k] = peratom[nlocal][k - FAPPLIED];
 }
 
 int FixTLSPHDie::size_restart(int /*nlocal*/)

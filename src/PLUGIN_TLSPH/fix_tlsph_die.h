@@ -44,8 +44,9 @@ class FixTLSPHDie : public Fix {
   void unpack_reverse_comm(int, int *, double *) override;
 
  private:
-  // per-atom columns: 1-3 contact force, 4 in-contact flag (output); 5-7 friction history
-  enum { FX = 0, FLAG = 3, HIST = 4, NCOL = 7, NOUT = 4 };
+  // per-atom columns: 1-3 contact force, 4 in-contact flag (output); 5-7 friction history;
+  // 8-10 the force the die put on the atom last step (with surface loads also as a partner)
+  enum { FX = 0, FLAG = 3, HIST = 4, FAPPLIED = 7, NCOL = 10, NOUT = 4 };
   enum class Motion { NONE, VELOCITY, MOVE };
   struct Component {    // one motion component: a constant or an equal-style variable
     double value = 0.0;
@@ -112,7 +113,7 @@ class FixTLSPHDie : public Fix {
   void limit_weights(std::vector<std::pair<int, double>> &) const;
   TLSPH::Vec3 point_velocity(const std::vector<std::pair<int, double>> &) const;
   TLSPH::Vec3 friction(double *, const TLSPH::Vec3 &, double, const TLSPH::Vec3 &, double, int);
-  void tally_contact_energy(int, const double *);
+  void tally_contact_energy(bool);
   void reduce_tallies();
   double fill_fraction();
   void write_vtp();

@@ -191,6 +191,48 @@ Vec3 DieSurface::surface_normal(int f, const double *lam, const Vec3 &n) const
   return face_normal_[f].dot(n) < 0.0 ? Vec3(-m) : m;
 }
 
+/* ----------------------------------------------------------------------
+   d nf / d p. The closest point q moves with p by T = dq/dp: the projection onto the
+   face's plane (q inside the face), onto its edge (q on an edge), zero (at a corner).
+   On a crease nf = n = +-(p - q)/dist turns as (I - n n^T)(I - T)/dist. Elsewhere
+   nf = +-M/|M|, M = sum_k lam_k c_k (c_k the corner normals, lam_k(q) linear with the
+   in-plane gradient N x (v_k+2 - v_k+1) / |N|^2, N = (v1 - v0) x (v2 - v0)), so that
+   d nf / dp = +-(I - nf nf^T) sum_k c_k (T grad lam_k)^T / |M|.
+------------------------------------------------------------------------- */
+
+Mat3 DieSurface::normal_gradient(const Contact &c) const
+{
+  int edge, corner;
+  const int nzero = feature(c.lam, edge, corner);
+  const auto &t = mesh_.faces[c.face];
+  const Vec3 v[3] = {mesh_.vertices[t[0]], mesh_.vertices[t[1]], mesh_.vertices[t[2]]};
+  const Mat3 I = Mat3::Identity();
+  Mat3 T = Mat3::Zero();
+  if (nzero == 0) {
+    T = I - face_normal_[c.face] * face_normal_[c.face].transpose();
+  } else if (nzero == 1) {
+    const Vec3 e = (v[(edge + 2) % 3] - v[(edge + 1) % 3]).normalized();
+    T = e * e.transpose();
+  }
+  const unsigned char cr = crease_[c.face];
+  if ((nzero == 1 && (cr & (1 << edge))) || (nzero >= 2 && (cr & (8 << corner)))) {
+    if (!(c.dist > 0.0)) return Mat3::Zero();
+    return ((c.gap < 0.0 ? -1.0 : 1.0) / c.dist) * (I - c.n * c.n.transpose()) * (I - T);
+  }
+  if (nzero >= 2) return Mat3::Zero();    // the corner normal itself
+  const Vec3 N = (v[1] - v[0]).cross(v[2] - v[0]);
+  const auto &cn = corner_normal_[c.face];
+  Mat3 dM = Mat3::Zero();
+  Vec3 M = Vec3::Zero();
+  for (int k = 0; k < 3; k++) {
+    const Vec3 grad = N.cross(v[(k + 2) % 3] - v[(k + 1) % 3]) / N.squaredNorm();
+    dM += cn[k] * (T * grad).transpose();
+    M += c.lam[k] * cn[k];
+  }
+  const double sign = face_normal_[c.face].dot(c.n) < 0.0 ? -1.0 : 1.0;
+  return (sign / M.norm()) * (I - c.nf * c.nf.transpose()) * dM;
+}
+
 void DieSurface::cover(const Vec3 &lo, const Vec3 &hi, const Vec3 &margin)
 {
   if ((lo.array() >= index_lo_.array()).all() && (hi.array() <= index_hi_.array()).all()) return;

@@ -58,15 +58,17 @@ def test_conservative_contact_energy_is_the_stored_energy(tmp_path, v, tol, die)
     assert es[-1] == 0 and abs(ec[-1]) < tol * e0    # rebounded: nothing left in the contact
 
 
-# rebounds on a curved and on an edged die (measured |contact - stored|, of the kinetic
-# energy, at the centres / at the surface points):
+# rebounds on a curved and on an edged die (measured |contact - stored| and |billet +
+# stored - initial|, of the kinetic energy, all four die options within 6.2e-5):
 # - a faceted cylinder (24 facets of 7.5 degrees over its upper half, radius 4) under the
 #   block: the surface load's reach follows the die normal smoothed across the facets'
-#   edges, whose turning the forces leave out (6e-5 / 4.7e-4);
+#   edges (4.7e-4 for |contact - stored| when the contact energy took the work of the
+#   spread load at the surface point's velocity instead of each atom's);
 # - a 90-degree ridge (two faces of a roof, a crease) under a column of the block: the
 #   particles above the ridge line are closest to the edge, where either face is nearest,
 #   and the surface load takes the closest-point direction, the same from both faces
-#   (3.4e-5 / 1.2e-4; 0.24 with the nearest face's own normal, which flips between them)
+#   (0.24 with the nearest face's own normal, which flips between them; 1.6e-4 for the
+#   billet + stored energy without the turning of that direction in the force)
 @pytest.mark.parametrize("segments,x0", [(24, 1.5), (2, 1.0)], ids=["cylinder", "ridge"])
 @pytest.mark.parametrize("die", ["", "surface yes", "oriented yes", "surface yes oriented yes"])
 def test_rebound_on_faceted_die_conserves_energy(tmp_path, segments, x0, die):
@@ -76,8 +78,8 @@ def test_rebound_on_faceted_die_conserves_energy(tmp_path, segments, x0, die):
     e, w, pen, ec, es, ef = h[:, 1:].T
     e0 = e[0]
     assert es.max() > 0.2 * e0    # the contact held a good part of the energy
-    assert np.abs(ec - es).max() < 1e-3 * e0, np.abs(ec - es).max() / e0
-    assert np.abs(e + es - e0).max() < 2e-3 * e0, np.abs(e + es - e0).max() / e0
+    assert np.abs(ec - es).max() < 1.2e-4 * e0, np.abs(ec - es).max() / e0
+    assert np.abs(e + es - e0).max() < 1.2e-4 * e0, np.abs(e + es - e0).max() / e0
 
 
 # a soft block stretched by 10 % across the die after its reference is set (s = 1.1: the
@@ -107,18 +109,24 @@ run 6000
 # a block thrown at a soft die (stiffness 0.001) faster than the contact can stop it within
 # the contact distance R = 0.5: the particle centres cross the die surface, up to 0.4
 # deep. With oriented yes the die knows its inside from the facets' winding and keeps
-# pushing the centres out (overlap R + depth), the block rebounds at its impact speed and
-# the contact is conservative (measured |contact - stored| below 2.1e-5 of the kinetic
-# energy, rebound speed within 1e-5 of 30 m/s, at the centres and the surface points
-# alike); without it the force turns round once a centre has crossed and the block goes
-# through. Two dies: the plane's 2 x 2 cells put the block over their inner edges and
-# vertex; on the faceted cylinder a crossed centre is near several facets, whose own
-# closest points (on their edges) must not decide the side.
-@pytest.mark.parametrize("shape", ["plane", "cylinder"])
+# pushing the centres out (overlap R + depth), the block rebounds and the contact is
+# conservative; without it the force turns round once a centre has crossed and the block
+# goes through. Three dies: the plane's 2 x 2 cells put the block over their inner edges
+# and vertex; on the faceted cylinder a crossed centre is near several facets, whose own
+# closest points (on their edges) must not decide the side, and with the cylinder shifted
+# (x0 1.0) a particle column crosses right at a facet edge, where the block also starts
+# to spin and ring (rebound speed 28.6 m/s) and only the energies are checked.
+# Measured: |contact - stored| and |billet + stored - initial| below 3.8e-5 of the
+# kinetic energy, the rebound speed within 1e-5 of 30 m/s, at the centres and the surface
+# points alike (at the facet edge |contact - stored| was 1.0e-2 when the contact energy
+# took the spread load's work at the surface point's velocity, though the billet +
+# stored energy was kept to 3.8e-5).
+@pytest.mark.parametrize("shape,x0", [("plane", 0.0), ("cylinder", 1.5), ("cylinder", 1.0)],
+                         ids=["plane", "cylinder", "facet-edge"])
 @pytest.mark.parametrize("die", ["", "surface yes"])
 @pytest.mark.parametrize("oriented", ["yes", "no"])
-def test_oriented_die_pushes_crossed_centres_out(tmp_path, shape, die, oriented):
-    mesh = stlgen.plane() if shape == "plane" else stlgen.cylinder(4.0, 6.0, 24, x0=1.5, z0=-4.0)
+def test_oriented_die_pushes_crossed_centres_out(tmp_path, shape, x0, die, oriented):
+    mesh = stlgen.plane() if shape == "plane" else stlgen.cylinder(4.0, 6.0, 24, x0=x0, z0=-4.0)
     stlgen.write_ascii(tmp_path / "plane.stl", mesh)
     v = 30.0
     lmp(header(box="-4 8 -4 8 -8 6", region="0 3 0 3 0 3") + f"""
@@ -137,9 +145,11 @@ run 2500
         assert zmin[-1] < -2.0 and vz[-1] < -0.9 * v    # through the die
         return
     assert pen.max() > 0.75    # the centres went 0.25 or more past the surface
-    assert zmin[-1] > 1.5 and es[-1] == 0    # rebounded
-    assert abs(vz[-1] - v) < 1e-4 * v, vz[-1]
+    assert zmin[-1] > 1.0 and es[-1] == 0    # rebounded
+    if x0 != 1.0:
+        assert abs(vz[-1] - v) < 1e-4 * v, vz[-1]
     assert np.abs(ec - es).max() < 1e-4 * e[0], np.abs(ec - es).max() / e[0]
+    assert np.abs(e + es - e[0]).max() < 1e-4 * e[0], np.abs(e + es - e[0]).max() / e[0]
 
 
 def test_damped_contact_dissipates(tmp_path):

@@ -1,10 +1,12 @@
 // GoogleTest for TLSPH::DieSurface: the side of a point (inside or outside an oriented
 // die) against the exact answer for a closed cube and an open plane, the push direction
-// of a crossed centre, and the count of facets wound against their neighbours.
+// of a crossed centre, the count of facets wound against their neighbours, and the
+// turning of the surface load's normal against central differences.
 #include "tlsph_die_surface.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 using TLSPH::DieSurface;
@@ -42,11 +44,28 @@ Mesh plane()
   return m;
 }
 
-DieSurface placed(Mesh m, bool sides)
+// upper half of a cylinder of radius 2 along y (|y| <= 3) in segments facets, normals out
+Mesh half_cylinder(int segments)
+{
+  Mesh m;
+  for (int i = 0; i <= segments; i++) {
+    const double a = M_PI * i / segments;
+    m.vertices.emplace_back(2.0 * std::cos(a), -3.0, 2.0 * std::sin(a));
+    m.vertices.emplace_back(2.0 * std::cos(a), 3.0, 2.0 * std::sin(a));
+  }
+  for (int i = 0; i < segments; i++) {
+    const int p = 2 * i, t = 2 * i + 1, q = 2 * i + 2, r = 2 * i + 3;
+    m.faces.push_back({p, t, r});
+    m.faces.push_back({p, r, q});
+  }
+  return m;
+}
+
+DieSurface placed(Mesh m, bool sides, bool smooth = false)
 {
   DieSurface s;
   s.place(std::move(m), 1.0, Vec3(0, 0, 1), 0.0, Vec3::Zero());
-  EXPECT_EQ(s.analyse(false, sides), 0);
+  EXPECT_EQ(s.analyse(smooth, sides), 0);
   s.cover(Vec3::Constant(-5.0), Vec3::Constant(5.0), Vec3::Zero());
   return s;
 }
@@ -117,4 +136,57 @@ TEST(DieSurface, CountsFacetsWoundAgainstTheirNeighbours)
   DieSurface s;
   s.place(std::move(m), 1.0, Vec3(0, 0, 1), 0.0, Vec3::Zero());
   EXPECT_EQ(s.analyse(false, true), 3);
+}
+
+// d nf / dp against central differences of nf at points near a smooth faceted cylinder
+// (interpolated corner normals, in the faces and on their shared edges) and near a
+// cube's edges and corners (creases: the closest-point direction), outside and inside
+// the oriented cube. Points whose nearest face or feature changes within the difference
+// step are skipped.
+TEST(DieSurface, NormalGradientMatchesCentralDifferences)
+{
+  struct Scene {
+    DieSurface s;
+    Vec3 lo, hi;
+  } scenes[2] = {{placed(half_cylinder(12), false, true), Vec3(-1.6, -2.5, 0.2), Vec3(1.6, 2.5, 2.4)},
+                 {placed(cube(), true, true), Vec3::Constant(-0.25), Vec3::Constant(1.25)}};
+  std::mt19937 rng(5);
+  std::vector<DieSurface::Contact> cand, acc;
+  const double h = 1e-6;
+  auto features = [](const DieSurface::Contact &c) {
+    return (c.lam[0] == 0.0) + (c.lam[1] == 0.0) + (c.lam[2] == 0.0);
+  };
+  int tested[2][3] = {{0, 0, 0}, {0, 0, 0}};    // per scene, by closest feature
+  for (int sc = 0; sc < 2; sc++) {
+    const DieSurface &s = scenes[sc].s;
+    std::uniform_real_distribution<double> ux(scenes[sc].lo[0], scenes[sc].hi[0]),
+        uy(scenes[sc].lo[1], scenes[sc].hi[1]), uz(scenes[sc].lo[2], scenes[sc].hi[2]);
+    for (int t = 0; t < 20000; t++) {
+      const Vec3 p(ux(rng), uy(rng), uz(rng));
+      s.find_contacts(p, 0.3, cand, acc);
+      if (acc.empty() || acc[0].dist < 1e-3) continue;
+      const DieSurface::Contact c = acc[0];
+      const TLSPH::Mat3 J = s.normal_gradient(c);
+      bool same = true;
+      TLSPH::Mat3 fd;
+      for (int k = 0; k < 3 && same; k++) {
+        Vec3 nf[2];
+        for (int side = 0; side < 2; side++) {
+          const Vec3 q = p + (side ? -h : h) * Vec3::Unit(k);
+          s.find_contacts(q, 0.3, cand, acc);
+          same = same && !acc.empty() && acc[0].face == c.face && features(acc[0]) == features(c) &&
+                 (acc[0].gap < 0.0) == (c.gap < 0.0);
+          if (same) nf[side] = acc[0].nf;
+        }
+        if (same) fd.col(k) = (nf[0] - nf[1]) / (2.0 * h);
+      }
+      if (!same) continue;
+      ASSERT_LT((J - fd).norm(), 1e-6 * (1.0 + fd.norm())) << p.transpose() << "\n" << J << "\n" << fd;
+      tested[sc][std::min(features(c), 2)]++;
+    }
+  }
+  EXPECT_GT(tested[0][0], 1000);    // cylinder: in a face (corner normals interpolated)
+  EXPECT_GT(tested[0][1], 20);      // on a smooth edge between facets
+  EXPECT_GT(tested[1][1], 200);     // cube: on a crease edge
+  EXPECT_GT(tested[1][2], 50);      // at a corner on a crease
 }
