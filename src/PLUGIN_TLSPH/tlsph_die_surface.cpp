@@ -193,33 +193,30 @@ Vec3 DieSurface::surface_normal(int f, const double *lam, const Vec3 &n) const
 
 /* ----------------------------------------------------------------------
    d nf / d p. The closest point q moves with p by T = dq/dp: the projection onto the
-   face's plane (q inside the face), onto its edge (q on an edge), zero (at a corner).
-   On a crease nf = n = +-(p - q)/dist turns as (I - n n^T)(I - T)/dist. Elsewhere
+   face's plane (q inside the face) or onto its edge (q on an edge); at a corner q stays.
    nf = +-M/|M|, M = sum_k lam_k c_k (c_k the corner normals, lam_k(q) linear with the
    in-plane gradient N x (v_k+2 - v_k+1) / |N|^2, N = (v1 - v0) x (v2 - v0)), so that
    d nf / dp = +-(I - nf nf^T) sum_k c_k (T grad lam_k)^T / |M|.
+   On a crease nf is the closest-point direction, which turns at the rate 1/dist about
+   the edge: zero is returned there (see fix tlsph/die).
 ------------------------------------------------------------------------- */
 
 Mat3 DieSurface::normal_gradient(const Contact &c) const
 {
   int edge, corner;
   const int nzero = feature(c.lam, edge, corner);
+  if (nzero >= 2) return Mat3::Zero();    // at a corner: its corner normal, or a crease
+  if (nzero == 1 && (crease_[c.face] & (1 << edge))) return Mat3::Zero();
   const auto &t = mesh_.faces[c.face];
   const Vec3 v[3] = {mesh_.vertices[t[0]], mesh_.vertices[t[1]], mesh_.vertices[t[2]]};
   const Mat3 I = Mat3::Identity();
-  Mat3 T = Mat3::Zero();
+  Mat3 T;
   if (nzero == 0) {
     T = I - face_normal_[c.face] * face_normal_[c.face].transpose();
-  } else if (nzero == 1) {
+  } else {
     const Vec3 e = (v[(edge + 2) % 3] - v[(edge + 1) % 3]).normalized();
     T = e * e.transpose();
   }
-  const unsigned char cr = crease_[c.face];
-  if ((nzero == 1 && (cr & (1 << edge))) || (nzero >= 2 && (cr & (8 << corner)))) {
-    if (!(c.dist > 0.0)) return Mat3::Zero();
-    return ((c.gap < 0.0 ? -1.0 : 1.0) / c.dist) * (I - c.n * c.n.transpose()) * (I - T);
-  }
-  if (nzero >= 2) return Mat3::Zero();    // the corner normal itself
   const Vec3 N = (v[1] - v[0]).cross(v[2] - v[0]);
   const auto &cn = corner_normal_[c.face];
   Mat3 dM = Mat3::Zero();

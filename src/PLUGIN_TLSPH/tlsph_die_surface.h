@@ -50,8 +50,8 @@ class DieSurface {
   void find_contacts(const Vec3 &p, double R, std::vector<Contact> &cand,
                      std::vector<Contact> &accepted) const;
   // d nf / d p of a contact that find_contacts returned (surface load only): how its
-  // normal turns as the centre moves and the closest point slides over the face, along
-  // an edge or, on a crease, as n turns about the closest point
+  // smoothed normal turns as the centre moves and the closest point slides over the
+  // face or along an edge; zero on a crease (where nf is the closest-point direction)
   Mat3 normal_gradient(const Contact &c) const;
 
   double memory_usage() const;

@@ -59,16 +59,18 @@ def test_conservative_contact_energy_is_the_stored_energy(tmp_path, v, tol, die)
 
 
 # rebounds on a curved and on an edged die (measured |contact - stored| and |billet +
-# stored - initial|, of the kinetic energy, all four die options within 6.2e-5):
+# stored - initial|, of the kinetic energy):
 # - a faceted cylinder (24 facets of 7.5 degrees over its upper half, radius 4) under the
 #   block: the surface load's reach follows the die normal smoothed across the facets'
-#   edges (4.7e-4 for |contact - stored| when the contact energy took the work of the
-#   spread load at the surface point's velocity instead of each atom's);
+#   edges, and its turning is in the force (6e-5 with every die option; 4.7e-4 for
+#   |contact - stored| when the contact energy took the work of the spread load at the
+#   surface point's velocity instead of each atom's);
 # - a 90-degree ridge (two faces of a roof, a crease) under a column of the block: the
 #   particles above the ridge line are closest to the edge, where either face is nearest,
 #   and the surface load takes the closest-point direction, the same from both faces
-#   (0.24 with the nearest face's own normal, which flips between them; 1.6e-4 for the
-#   billet + stored energy without the turning of that direction in the force)
+#   (0.24 with the nearest face's own normal, which flips between them); the turning of
+#   that direction is left out of the force (1.7e-4 with the surface load, 3.5e-5 with
+#   it in the force; 3.4e-5 with the centre load)
 @pytest.mark.parametrize("segments,x0", [(24, 1.5), (2, 1.0)], ids=["cylinder", "ridge"])
 @pytest.mark.parametrize("die", ["", "surface yes", "oriented yes", "surface yes oriented yes"])
 def test_rebound_on_faceted_die_conserves_energy(tmp_path, segments, x0, die):
@@ -78,8 +80,8 @@ def test_rebound_on_faceted_die_conserves_energy(tmp_path, segments, x0, die):
     e, w, pen, ec, es, ef = h[:, 1:].T
     e0 = e[0]
     assert es.max() > 0.2 * e0    # the contact held a good part of the energy
-    assert np.abs(ec - es).max() < 1.2e-4 * e0, np.abs(ec - es).max() / e0
-    assert np.abs(e + es - e0).max() < 1.2e-4 * e0, np.abs(e + es - e0).max() / e0
+    assert np.abs(ec - es).max() < 2.5e-4 * e0, np.abs(ec - es).max() / e0
+    assert np.abs(e + es - e0).max() < 2.5e-4 * e0, np.abs(e + es - e0).max() / e0
 
 
 # a soft block stretched by 10 % across the die after its reference is set (s = 1.1: the

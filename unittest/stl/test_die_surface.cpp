@@ -139,54 +139,54 @@ TEST(DieSurface, CountsFacetsWoundAgainstTheirNeighbours)
 }
 
 // d nf / dp against central differences of nf at points near a smooth faceted cylinder
-// (interpolated corner normals, in the faces and on their shared edges) and near a
-// cube's edges and corners (creases: the closest-point direction), outside and inside
-// the oriented cube. Points whose nearest face or feature changes within the difference
-// step are skipped.
+// (interpolated corner normals, in the faces and on their shared edges; points whose
+// nearest face or feature changes within the difference step are skipped), and zero on
+// the creases of a cube (edges and corners, where nf is the closest-point direction)
 TEST(DieSurface, NormalGradientMatchesCentralDifferences)
 {
-  struct Scene {
-    DieSurface s;
-    Vec3 lo, hi;
-  } scenes[2] = {{placed(half_cylinder(12), false, true), Vec3(-1.6, -2.5, 0.2), Vec3(1.6, 2.5, 2.4)},
-                 {placed(cube(), true, true), Vec3::Constant(-0.25), Vec3::Constant(1.25)}};
+  const DieSurface cyl = placed(half_cylinder(12), false, true);
   std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(-1.6, 1.6), uy(-2.5, 2.5), uz(0.2, 2.4);
   std::vector<DieSurface::Contact> cand, acc;
   const double h = 1e-6;
   auto features = [](const DieSurface::Contact &c) {
     return (c.lam[0] == 0.0) + (c.lam[1] == 0.0) + (c.lam[2] == 0.0);
   };
-  int tested[2][3] = {{0, 0, 0}, {0, 0, 0}};    // per scene, by closest feature
-  for (int sc = 0; sc < 2; sc++) {
-    const DieSurface &s = scenes[sc].s;
-    std::uniform_real_distribution<double> ux(scenes[sc].lo[0], scenes[sc].hi[0]),
-        uy(scenes[sc].lo[1], scenes[sc].hi[1]), uz(scenes[sc].lo[2], scenes[sc].hi[2]);
-    for (int t = 0; t < 20000; t++) {
-      const Vec3 p(ux(rng), uy(rng), uz(rng));
-      s.find_contacts(p, 0.3, cand, acc);
-      if (acc.empty() || acc[0].dist < 1e-3) continue;
-      const DieSurface::Contact c = acc[0];
-      const TLSPH::Mat3 J = s.normal_gradient(c);
-      bool same = true;
-      TLSPH::Mat3 fd;
-      for (int k = 0; k < 3 && same; k++) {
-        Vec3 nf[2];
-        for (int side = 0; side < 2; side++) {
-          const Vec3 q = p + (side ? -h : h) * Vec3::Unit(k);
-          s.find_contacts(q, 0.3, cand, acc);
-          same = same && !acc.empty() && acc[0].face == c.face && features(acc[0]) == features(c) &&
-                 (acc[0].gap < 0.0) == (c.gap < 0.0);
-          if (same) nf[side] = acc[0].nf;
-        }
-        if (same) fd.col(k) = (nf[0] - nf[1]) / (2.0 * h);
+  int tested[2] = {0, 0};    // in a face, on an edge
+  for (int t = 0; t < 20000; t++) {
+    const Vec3 p(ux(rng), uy(rng), uz(rng));
+    cyl.find_contacts(p, 0.3, cand, acc);
+    if (acc.empty() || features(acc[0]) > 1) continue;
+    const DieSurface::Contact c = acc[0];
+    const TLSPH::Mat3 J = cyl.normal_gradient(c);
+    bool same = true;
+    TLSPH::Mat3 fd;
+    for (int k = 0; k < 3 && same; k++) {
+      Vec3 nf[2];
+      for (int side = 0; side < 2; side++) {
+        cyl.find_contacts(p + (side ? -h : h) * Vec3::Unit(k), 0.3, cand, acc);
+        same = same && !acc.empty() && acc[0].face == c.face && features(acc[0]) == features(c);
+        if (same) nf[side] = acc[0].nf;
       }
-      if (!same) continue;
-      ASSERT_LT((J - fd).norm(), 1e-6 * (1.0 + fd.norm())) << p.transpose() << "\n" << J << "\n" << fd;
-      tested[sc][std::min(features(c), 2)]++;
+      if (same) fd.col(k) = (nf[0] - nf[1]) / (2.0 * h);
     }
+    if (!same) continue;
+    ASSERT_LT((J - fd).norm(), 1e-6 * (1.0 + fd.norm())) << p.transpose() << "\n" << J << "\n" << fd;
+    EXPECT_GT(fd.norm(), 0.01);    // the normal does turn
+    tested[features(c)]++;
   }
-  EXPECT_GT(tested[0][0], 1000);    // cylinder: in a face (corner normals interpolated)
-  EXPECT_GT(tested[0][1], 20);      // on a smooth edge between facets
-  EXPECT_GT(tested[1][1], 200);     // cube: on a crease edge
-  EXPECT_GT(tested[1][2], 50);      // at a corner on a crease
+  EXPECT_GT(tested[0], 1000);
+  EXPECT_GT(tested[1], 20);
+
+  const DieSurface box = placed(cube(), true, true);
+  std::uniform_real_distribution<double> u(-0.25, 1.25);
+  int creases = 0;
+  for (int t = 0; t < 4000; t++) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    box.find_contacts(p, 0.3, cand, acc);
+    if (acc.empty() || features(acc[0]) == 0) continue;
+    EXPECT_EQ(box.normal_gradient(acc[0]).norm(), 0.0) << p.transpose();
+    creases++;
+  }
+  EXPECT_GT(creases, 200);
 }
