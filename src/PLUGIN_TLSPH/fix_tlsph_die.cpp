@@ -426,7 +426,7 @@ void FixTLSPHDie::contact(int i)
   const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
   const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
   const bool tally = !update->setupflag;
-  vsurf = vi;
+  Vec3 vsurf = vi;    // velocity of the nearest contact's point (friction)
   Vec3 Fn = Vec3::Zero(), Fturn = Vec3::Zero(), turn = Vec3::Zero();
   double kn_sum = 0.0;
   bool touching = false;

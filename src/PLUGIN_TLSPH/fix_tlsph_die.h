@@ -75,7 +75,6 @@ class FixTLSPHDie : public Fix {
   class PairTLSPH *pair;
   std::vector<double> fload;    // those forces on local and ghost atoms, this step
   std::vector<std::pair<int, double>> wts, wfirst;    // a contact's, the nearest one's weights
-  TLSPH::Vec3 vsurf;    // velocity of particle i's (first) contact point, this step
 
   // per-atom and per-face data
   double **peratom;

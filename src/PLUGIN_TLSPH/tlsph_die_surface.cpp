@@ -175,6 +175,12 @@ bool DieSurface::inside(int f, const double *lam, const Vec3 &d) const
   return side.dot(d) < 0.0;
 }
 
+// whether the closest point, on feature (nzero, edge, corner) of face f, lies on a crease
+bool DieSurface::on_crease(int f, int nzero, int edge, int corner) const
+{
+  return (nzero == 1 && (crease_[f] & (1 << edge))) || (nzero >= 2 && (crease_[f] & (8 << corner)));
+}
+
 // the die's normal at the closest point (barycentric coordinates lam) of face f, on the
 // side the contact pushes to (n): on a crease (the point on a crease edge, or at a corner
 // on one) n itself, which turns continuously around a convex edge and is the same from
@@ -183,9 +189,8 @@ bool DieSurface::inside(int f, const double *lam, const Vec3 &d) const
 Vec3 DieSurface::surface_normal(int f, const double *lam, const Vec3 &n) const
 {
   int edge, corner;
-  const int nedge = feature(lam, edge, corner);
-  const unsigned char cr = crease_[f];
-  if ((nedge == 1 && (cr & (1 << edge))) || (nedge >= 2 && (cr & (8 << corner)))) return n;
+  const int nzero = feature(lam, edge, corner);
+  if (on_crease(f, nzero, edge, corner)) return n;
   const auto &cn = corner_normal_[f];
   const Vec3 m = (lam[0] * cn[0] + lam[1] * cn[1] + lam[2] * cn[2]).normalized();
   return face_normal_[f].dot(n) < 0.0 ? Vec3(-m) : m;
@@ -205,8 +210,8 @@ Mat3 DieSurface::normal_gradient(const Contact &c) const
 {
   int edge, corner;
   const int nzero = feature(c.lam, edge, corner);
-  if (nzero >= 2) return Mat3::Zero();    // at a corner: its corner normal, or a crease
-  if (nzero == 1 && (crease_[c.face] & (1 << edge))) return Mat3::Zero();
+  // at a corner nf is its corner normal (or, on a crease, the closest-point direction)
+  if (nzero >= 2 || on_crease(c.face, nzero, edge, corner)) return Mat3::Zero();
   const auto &t = mesh_.faces[c.face];
   const Vec3 v[3] = {mesh_.vertices[t[0]], mesh_.vertices[t[1]], mesh_.vertices[t[2]]};
   const Mat3 I = Mat3::Identity();

@@ -77,6 +77,7 @@ class DieSurface {
                       const std::vector<std::array<int, 3>> &);
   void side_normals(const std::vector<std::vector<int>> &, const std::vector<std::array<int, 3>> &);
   bool inside(int, const double *, const Vec3 &) const;
+  bool on_crease(int, int, int, int) const;
   Vec3 surface_normal(int, const double *, const Vec3 &) const;
 };
 
