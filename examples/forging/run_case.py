@@ -134,7 +134,7 @@ def ke_ie_after_contact(d, stroke, speed_bound=None):
 
 
 def stability(case, out, l0, d, frames, facts):
-    """Issue 8's stability numbers from the run's outputs: NaN/Inf anywhere (dump frames,
+    """The stability numbers from the run's outputs: NaN/Inf anywhere (dump frames,
     force-stroke rows, thermo), particles lost, det F <= 0 at the end, the largest die
     overlap over every step (fix vector of f_DIE[13], printed by run_stroke.lmp; the die
     maps' MaxPenetration as a cross-check) over l0, the largest particle speed over every

@@ -95,7 +95,7 @@ def table(runs, res):
             p = img / f"{c}_{kind}.png"
             if p.exists():
                 pics.append(f"![{c}: {what}](img/forging/{p.name})")
-    return ("\n".join(rows) + "\n\nStability (issue 8), from the same runs:\n\n"
+    return ("\n".join(rows) + "\n\nStability, from the same runs:\n\n"
             + "\n".join(stab) + "\n\nThe commands that produced them (`run_case.py` runs them; "
             "`$REPO` is the repository root, wall time includes LAMMPS start-up, the "
             "partner build and output):\n\n```\n" + "\n".join(cmds) + "\n```\n\n"

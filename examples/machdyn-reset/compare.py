@@ -50,7 +50,7 @@ def main():
         "ln(h/h0) = ln(0.6) = -0.511: the driven end layers stick, the block barrels and the "
         "core strains more than the nominal value. The spread of det F_total is largest at "
         "the edges of the sticking end layers, where the material folds over the layer "
-        "edge; the stability suite (issue 8) is where such limits are measured.",
+        "edge; the stability suite (doc/stability.md) is where such limits are measured.",
     ]
     (ROOT / "doc" / "resets-vs-machdyn.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

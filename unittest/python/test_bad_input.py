@@ -1,4 +1,4 @@
-"""Bad-input catalogue (issue 8): every TLSPH style, every kind of mistake.
+"""Bad-input catalogue: every TLSPH style, every kind of mistake.
 
 Each case is one LAMMPS run of a small valid base input with one change; it must stop
 with a non-zero exit status below 128 (no signal, no abort by a crash), an ERROR line
@@ -12,7 +12,7 @@ the keyword: "<style> <keyword>: expected a number, got 'abc'". Those cases are 
 number and the summary counts them.
 
 The last test checks the catalogue size (>= 40) and writes build/stability/bad_input.json
-with the size and the pass count. test_errors.py holds the first catalogue (issue 2); this
+with the size and the pass count. test_errors.py holds the first catalogue; this
 one adds to it without repeating its cases.
 """
 import json

@@ -1,4 +1,4 @@
-"""Contact energy of fix tlsph/die and fix tlsph/selfcontact (issue 8): the work a die does
+"""Contact energy of fix tlsph/die and fix tlsph/selfcontact: the work a die does
 on the billet equals the change of the billet's energy plus the energy the contact takes
 up (column 14 of the die, 5 of the self-contact): stored penalty energy (15 / 6), damping
 and friction (16).

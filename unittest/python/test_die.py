@@ -1,4 +1,4 @@
-"""fix tlsph/die oracles (issue 5): a block resting on a die, rebound without energy loss
+"""fix tlsph/die oracles: a block resting on a die, rebound without energy loss
 or tunnelling, sliding and sticking on an inclined die, die reaction = minus the contact
 forces, ASCII = binary STL, 1 vs 2 MPI ranks, prescribed motion with stroke, dwell and
 retract, restart of the friction history, and the VTP die map read by OVITO.

@@ -1,4 +1,4 @@
-"""fix tlsph/die oracle 5 (issue 5): upsetting of a steel cylinder (paper Table 2:
+"""fix tlsph/die oracle 5: upsetting of a steel cylinder (paper Table 2:
 sigma_y 0.5 GPa, H 0.002 GPa) between two flat STL dies, the upper one moving down.
 
 Frictionless: F = sigma(eps) A0 h0 / h, eps = ln(h0 / h). Coulomb friction mu: the slab

@@ -1,4 +1,4 @@
-"""Material separation (issue 4 oracle 6): a notched steel bar pulled apart separates at
+"""Material separation (oracle 6): a notched steel bar pulled apart separates at
 the notch, with no NaN, damage localised there, and broken bonds that stay broken."""
 import numpy as np
 

@@ -1,11 +1,11 @@
-"""The forging examples (examples/forging, issue 6): each case runs the first few percent
+"""The forging examples (examples/forging): each case runs the first few percent
 of its stroke at the coarse `test` resolution on 1 rank, through the same run_case.py that
 `make demo` uses (dies from manifold3d/trimesh, LAMMPS, post-processing).
 
 Checks per case: LAMMPS ran to the requested stroke without NaN and without losing
 particles; the press force builds up from zero while the die closes and is of the size a
 yield-stress estimate gives; every output file is written; the dump and the die maps
-load in OVITO with the documented properties; the stability numbers of issue 8 (NaN, lost
+load in OVITO with the documented properties; the stability numbers (NaN, lost
 particles, det F, die overlap, particle speed, die work and energy) are in the summary,
 and the dies' work balances the billet's energy plus the contact energy within 2 %.
 """
@@ -69,7 +69,7 @@ def test_case_runs_the_first_percent_of_its_stroke(forging_run, name):
     assert (0.0 if name == "crank" else 1e-6) <= s["max_plastic_strain"] < 1.5
     assert s["max_abs_detF_minus_1"] < 0.1
     assert 0.0 <= s["flash_fraction"] < 0.25 and 0.0 <= s["die_fill_fraction"] <= 1.0
-    # stability numbers (issue 8) are in the summary and sane this early in the stroke
+    # stability numbers are in the summary and sane this early in the stroke
     st = s["stability"]
     assert not st["nan_or_inf"] and st["particles_lost"] == 0 and st["detF_nonpositive_end"] == 0
     assert 0.5 < st["min_detF_end"] <= 1.0 + 1e-6
@@ -77,7 +77,7 @@ def test_case_runs_the_first_percent_of_its_stroke(forging_run, name):
     assert st["max_overlap_vtp_mm"] <= st["max_overlap_mm"] * (1 + 1e-5)   # printed %.6g
     assert st["speed_ok"] and st["max_particle_speed"] > 0
     assert st["work_dies_J"] > 0 and st["energy_sum_J"] > 0
-    # energy balance (issue 8): die work = billet energy + what the contacts took up
+    # energy balance: die work = billet energy + what the contacts took up
     assert st["contact_energy_J"] > 0
     assert abs(st["energy_balance_rel_error"]) < 0.02, st
     assert abs(st["energy_balance_worst_row"]) < 0.02, st

@@ -1,5 +1,5 @@
 """A run killed in the middle (SIGKILL, no clean-up) and continued from its newest
-periodic restart file reaches the same final state as the uninterrupted run (issue 8).
+periodic restart file reaches the same final state as the uninterrupted run.
 
 The scene exercises all the state that must survive: a steel block pressed between two
 STL dies with friction (die displacement, contact work, per-atom friction history), J2

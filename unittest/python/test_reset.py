@@ -1,4 +1,4 @@
-"""Reference resets and cumulative strain (issue 4 oracles 1-5): prescribed affine motions
+"""Reference resets and cumulative strain (oracles 1-5): prescribed affine motions
 with exact answers, a boundary-driven compression, rank-count and restart equivalence."""
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""fix tlsph/selfcontact (issue 5, contact between particles that are not reference
+"""fix tlsph/selfcontact (contact between particles that are not reference
 partners): two separate elastic blocks collide head-on and rebound with momentum kept to
 round-off and energy within 2 %, only the two facing layers touch (32 new contact events),
 and 1 and 2 MPI ranks agree (the contact crosses the rank boundary)."""

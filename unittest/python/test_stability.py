@@ -1,4 +1,4 @@
-"""Hard non-forging cases stay numerically stable (issue 8), with numbers.
+"""Hard non-forging cases stay numerically stable, with numbers.
 
 Cases: a steel bar hitting a rigid STL die at 300 m/s, a tension bar pulled to separation
 (pair_coeff failure stretch), an elastic body vibrating freely, a spinning free body, and
