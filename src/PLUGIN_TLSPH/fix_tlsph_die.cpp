@@ -13,11 +13,13 @@
      friction incremental tangential spring h (Cundall-Strack) with k_t = sum k_k,
               |h| <= min(mu |F_n|, m_f k A_i), A_i = V0^(2/3)
    With 'surface yes' each contact acts at the particle's surface point x_s = x_i + F_i d
-   instead of its centre: a = R phi(s), s = |F_c^T n_f| (n_f the die's normal at the
-   contact point, smoothed over the facets, on a crease the closest-point direction;
-   F_c = F_i F_r, F_r the F of the last reset), the half thickness across the face of
-   the particle's initial sphere (phi(s) = s, rounded to at most 1.25 beyond s = 1);
-   d = -(a / s^2) F_r F_c^T n_f, so that n_f . F_i d = -a;
+   instead of its centre: a = R phi(s), s^2 = n_f . F_i C F_i^T n_f (n_f the die's
+   normal at the contact point, smoothed over the facets, on a crease the closest-point
+   direction; C the particle's cell in the frame of the last reset, F_r F_r^T for the
+   initial sphere deformed by F_r, the F of the last reset, with its aspect limited by
+   the aspect keyword), the half thickness of the cell across the face (phi(s) = s,
+   rounded to at most 1.25 beyond s = 1); d = -(a / s^2) C F_i^T n_f, so that
+   n_f . F_i d = -a;
    delta = a - d_k. With the weights w of that extrapolation, x_s = sum w_j x_j
    (sum w_j = 1), the force is the gradient of U(delta): f kappa w_j n_f on each partner
    j, f (n - kappa (1 - w_i) n_f + kappa J^T F_i d) on i, kappa = s phi'(s) / phi(s),
@@ -94,7 +96,7 @@ static double reach(double s, double &dphi)
 FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), motion(Motion::NONE), stroke(0.0), Ec(0.0), Hp(1.0),
     radius(0.0), damping(0.0), mu(0.0), mfactor(0.0), kshear(0.0), state(nullptr),
-    surface_load(false), pair(nullptr),
+    surface_load(false), aspect(2.0), pair(nullptr),
     peratom(nullptr), face_steps(0), vtp_every(0), ncontact(0.0), maxpen(0.0), work(0.0),
     econtact(0.0), estored(0.0), efriction(0.0), reduced(0), fill_reduced(0)
 {
@@ -219,6 +221,13 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
         error->all(FLERR, "Fix tlsph/die {} must be yes or no, got '{}'", key, word);
       (key == "surface" ? surface_load : oriented) = word == "yes";
       iarg += 2;
+    } else if (key == "aspect") {
+      need(iarg, 1, "aspect");
+      const std::string word = arg[iarg + 1];
+      aspect = word == "none" ? 0.0 : num(iarg + 1);
+      if (word != "none" && !(aspect >= 1.0))
+        error->all(FLERR, "Fix tlsph/die aspect must be >= 1 or none, got {}", word);
+      iarg += 2;
     } else if (key == "vtp") {
       need(iarg, 2, "vtp");
       const bigint every = TLSPH::arg_integer(lmp, "fix tlsph/die", "vtp", arg[iarg + 1]);
@@ -231,7 +240,7 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
       error->all(FLERR,
                  "Unknown fix tlsph/die keyword '{}'; expected scale, rotate, translate, "
                  "velocity, move, stroke, stiffness, hertz, radius, damping, friction, "
-                 "friction_factor, shear_yield, surface, oriented or vtp",
+                 "friction_factor, shear_yield, surface, aspect, oriented or vtp",
                  key);
   }
   if (Ec <= 0.0) error->all(FLERR, "Fix tlsph/die needs the contact stiffness: stiffness E_c");
@@ -420,9 +429,14 @@ void FixTLSPHDie::contact(int i)
   const Vec3 p = Vec3(atom->x[i][0], atom->x[i][1], atom->x[i][2]) - disp;
   accepted.clear();
   if (p.allFinite()) surface.find_contacts(p, surface_load ? REACH_MAX * R : R, cand, accepted);
-  TLSPH::Mat3 F, Freset;
+  TLSPH::Mat3 F, C;
   const bool spread = pair && !accepted.empty() && pair->deformation(i, F);
-  if (spread) Freset = TLSPH::mat_from9(&state->state[i][FixTLSPHState::FTOT]);
+  if (spread) {
+    const Contact *near = &accepted[0];
+    for (const Contact &c : accepted)
+      if (c.gap < near->gap) near = &c;
+    C = cell_shape(i, F, near->nf);
+  }
   const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
   const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
   const bool tally = !update->setupflag;
@@ -435,19 +449,18 @@ void FixTLSPHDie::contact(int i)
     Vec3 vrel = vi - vel;
     double vn = vrel.dot(c.n);    // rate of the overlap, -d delta/dt
     if (spread) {    // the surface point: delta, its velocity, the weights of its force
-      // the particle's half thickness across the face, a = R phi(s), s = |F_c^T n_f|
-      // (F_c = F F_reset: its initial sphere deformed; phi(s) = s up to s = 1, then
-      // rounded to REACH_MAX), and the offset d (since the last reset) to that point,
-      // d = F_reset (-a/s N0), N0 = F_c^T n_f / s the face normal in the initial frame:
+      // the particle's half thickness across the face, a = R phi(s), s^2 = n_f . S n_f
+      // (S = F C F^T: its cell now; phi(s) = s up to s = 1, then rounded to REACH_MAX),
+      // and the offset d (since the last reset) to that point, d = -(a/s^2) C F^T n_f:
       // delta = a - dist, a function of the positions whose gradient gives the forces
       // below (on partner j f kappa w_j n_f, on i the rest: the weights blended by kappa)
-      const Vec3 FcTn = (F * Freset).transpose() * c.nf;
-      const double s = FcTn.norm();
+      const Vec3 FTn = F.transpose() * c.nf, CFTn = C * FTn;
+      const double s = std::sqrt(FTn.dot(CFTn));
       double dphi;
       const double phi = reach(s, dphi), a = R * phi;
       delta = a - c.gap;
       if (!(delta > 0.0)) continue;
-      const Vec3 d = (-a / (s * s)) * (Freset * FcTn);    // n_f . F d = -a
+      const Vec3 d = (-a / (s * s)) * CFTn;    // n_f . F d = -a
       const double kappa = s * dphi / phi;
       pair->extrapolation_weights(i, d, wts);
       blend_weights(wts, kappa);
@@ -499,6 +512,29 @@ void FixTLSPHDie::contact(int i)
   }
   pa[FLAG] = 1.0;
   ncontact += 1.0;
+}
+
+/* ----------------------------------------------------------------------
+   the particle's cell C in the frame of its last reset (fix tlsph/state SHAPE; the
+   resets push it forward, C <- F C F^T), its current shape S = F C F^T. With the aspect
+   limit, S's principal half-axes are kept within that ratio (limit_aspect: axes kept,
+   the thickness across the nearest contact's normal n kept, so the stored contact
+   energy does not change) and C is stored back. In large shear the cumulative F
+   stretches the initial sphere into a needle whose thickness changes fast with the
+   direction, while the particles' arrangement, rebuilt at every reset, stays close to a
+   lattice; the limit keeps the reach from following the needle round a curved die.
+------------------------------------------------------------------------- */
+
+TLSPH::Mat3 FixTLSPHDie::cell_shape(int i, const TLSPH::Mat3 &F, const Vec3 &n)
+{
+  double *col = &state->state[i][FixTLSPHState::SHAPE];
+  const TLSPH::Mat3 C = TLSPH::sym_from6(col);
+  if (aspect == 0.0) return C;
+  const TLSPH::Mat3 S = F * C * F.transpose(), Sl = TLSPH::limit_aspect(S, aspect, n);
+  if (Sl == S) return C;
+  const TLSPH::Mat3 Finv = F.inverse(), Cl = Finv * Sl * Finv.transpose();
+  TLSPH::sym_to6(Cl, col);
+  return Cl;
 }
 
 // w <- kappa w + (1 - kappa) e_i: the share 1 - kappa of the load moves to the centre

@@ -72,6 +72,7 @@ class FixTLSPHDie : public Fix {
   // surface load: the contact acts at the particle's surface point x_i + F_i d, spread
   // over i and its partners with the weights of that extrapolation (pair tlsph's)
   bool surface_load;
+  double aspect;    // largest ratio of the cell's principal half-axes (0: no limit)
   class PairTLSPH *pair;
   std::vector<double> fload;    // those forces on local and ghost atoms, this step
   std::vector<std::pair<int, double>> wts, wfirst;    // a contact's, the nearest one's weights
@@ -107,6 +108,7 @@ class FixTLSPHDie : public Fix {
   double contact_radius(int) const;
   void update_index();
   void contact(int);
+  TLSPH::Mat3 cell_shape(int, const TLSPH::Mat3 &, const TLSPH::Vec3 &);
   void apply(const std::vector<std::pair<int, double>> &, const TLSPH::Vec3 &);
   void blend_weights(std::vector<std::pair<int, double>> &, double) const;
   void limit_weights(std::vector<std::pair<int, double>> &) const;

@@ -121,6 +121,7 @@ void FixTLSPHReset::reset_bodies(const std::vector<int> &tripped)
     if (state->npartner[i] == 0 || !pair->deformation(i, F) || !polar_decomposition(F, R, U))
       continue;    // an inverted particle restarts from where it is, with its history
     mat_to9(F * mat_from9(&st[i][Col::FTOT]), &st[i][Col::FTOT]);
+    sym_to6(F * sym_from6(&st[i][Col::SHAPE]) * F.transpose(), &st[i][Col::SHAPE]);
     sym_to6(R * sym_from6(&st[i][Col::SDEV]) * R.transpose(), &st[i][Col::SDEV]);
     st[i][Col::VOL0] *= F.determinant();
     st[i][Col::NRESET] += 1.0;

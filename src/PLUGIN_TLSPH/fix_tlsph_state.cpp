@@ -24,7 +24,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int RESTART_VERSION = 9;    // layout of the global and per-atom records
+static constexpr int RESTART_VERSION = 10;    // layout of the global and per-atom records
 static constexpr int NGLOBAL = 8;            // global record: count, version, capacity, built,
                                              // work (plastic, viscous, hourglass, fracture)
 static constexpr int NWORK = NGLOBAL - 4;
@@ -144,6 +144,7 @@ void FixTLSPHState::set_arrays(int i)
   for (int k = 0; k < 3; k++) state[i][X0 + k] = unwrap[k];
   state[i][VOL0] = state[i][VOLINIT] = volume_given;
   state[i][FTOT] = state[i][FTOT + 4] = state[i][FTOT + 8] = 1.0;
+  state[i][SHAPE] = state[i][SHAPE + 1] = state[i][SHAPE + 2] = 1.0;
   npartner[i] = 0;
 }
 

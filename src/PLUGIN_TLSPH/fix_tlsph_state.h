@@ -32,7 +32,10 @@ class FixTLSPHState : public Fix {
                       // (compute tlsph/density divides the current one by it)
     CROWD = 30,       // volume-consistency ratio carried over the reference resets (the
                       // product of each reference period's ratio; 1 at the start)
-    NSTATE = 31
+    SHAPE = 31,       // the particle's cell in the frame of the last reset, C (symmetric:
+                      // xx yy zz xy xz yz): its current shape is F C F^T; C = F_total
+                      // F_total^T unless fix tlsph/die surface yes limits its aspect (6)
+    NSTATE = 37
   };
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {

@@ -148,5 +148,23 @@ inline bool stretch_ellipsoid(const Mat3 &F, Vec3 &stretches, Eigen::Quaterniond
   return true;
 }
 
+// the ellipsoid S (symmetric positive definite: squared half-axes along its eigenvectors)
+// with the ratio of its largest to its smallest half-axis limited to aspect (>= 1): the
+// logarithms of the half-axes about their mean are scaled down, the axes kept, and the
+// whole scaled so that its thickness across the unit vector n, sqrt(n . S n), stays.
+// S itself where the ratio is within the limit.
+inline Mat3 limit_aspect(const Mat3 &S, double aspect, const Vec3 &n)
+{
+  Vec3 l;
+  Mat3 V;
+  tensor_detail::sym_eigen(S, l, V);
+  const Vec3 ln = l.array().log();
+  const double spread = 0.5 * (ln(2) - ln(0)), limit = std::log(aspect);
+  if (!(spread > limit)) return S;
+  const double mean = ln.sum() / 3.0, t = limit / spread;
+  const Mat3 out = V * Vec3((mean + t * (ln.array() - mean)).exp()).asDiagonal() * V.transpose();
+  return (n.dot(S * n) / n.dot(out * n)) * out;
+}
+
 }    // namespace TLSPH
 #endif

@@ -271,3 +271,33 @@ TEST(Tensor, StretchEllipsoidDiagonalisesLeftStretch)
     EXPECT_GE(q.w(), 0.0);
   }
 }
+
+TEST(Tensor, LimitAspectKeepsAxesAndTheThicknessAcrossTheNormal)
+{
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const Mat3 A = random_rotation(rng);
+    const Vec3 half(0.3 + 0.1 * (i % 5), 1.0, 2.5 + 0.5 * (i % 3));    // ratio 5 to 14
+    const Mat3 S = A * Vec3(half.array().square()).asDiagonal() * A.transpose();
+    const Vec3 n = Vec3(u(rng), u(rng), u(rng)).normalized();
+    const Mat3 L = TLSPH::limit_aspect(S, 2.0, n);
+    Vec3 st;
+    Eigen::Quaterniond q;
+    Mat3 rootL;    // half-axes of L: the stretches of its square root
+    Eigen::SelfAdjointEigenSolver<Mat3> eig(L);
+    rootL = eig.operatorSqrt();
+    ASSERT_TRUE(TLSPH::stretch_ellipsoid(rootL, st, q));
+    EXPECT_NEAR(st(2) / st(0), 2.0, 1e-10);
+    EXPECT_NEAR(n.dot(L * n), n.dot(S * n), 1e-12 * n.dot(S * n));
+    // the axes are S's: L commutes with S
+    EXPECT_LT(maxdiff(L * S, S * L), 1e-10 * S.norm() * L.norm());
+    // the middle axis keeps its place in log space: ln(mid) - mean scaled like the extremes
+    const Vec3 ln = half.array().log(), lnL = st.array().log();
+    const double t = std::log(2.0) / (ln(2) - ln(0));
+    EXPECT_NEAR((lnL(1) - lnL.mean()), t * (ln(1) - ln.mean()), 1e-10);
+  }
+  // within the limit: unchanged
+  const Mat3 S = Vec3(1.0, 1.5, 3.9).asDiagonal();
+  EXPECT_EQ(TLSPH::limit_aspect(S, 2.0, Vec3(0.0, 0.0, 1.0)), S);
+}

@@ -194,6 +194,8 @@ CASES = [
          ["missing argument"], stl="good"),
     case("die_rotate_zero_axis", "tlsph/die", dict(extra=DIE + "rotate 0 0 0 30"),
          ["axis must be nonzero"], stl="good"),
+    case("die_aspect_below_one", "tlsph/die", dict(extra=DIE + "aspect 0.5"),
+         ["aspect must be >= 1 or none, got 0.5"], stl="good"),
     case("die_scale_zero", "tlsph/die", dict(extra=DIE + "scale 0"), ["scale must be > 0"], stl="good"),
     case("die_friction_negative", "tlsph/die", dict(extra=DIE + "friction -0.1"),
          ["friction must be >= 0"], stl="good"),
@@ -342,8 +344,8 @@ def scripted(c, tmp_path):
     rst = tmp_path / "w.restart"
     stl = "plane.stl"
     if c["script"] == "state_layout":
-        # fix tlsph/state global record: int size 64, then 7, version 9, capacity, built, 4 works
-        patch(rst, struct.pack("<i", 64) + struct.pack("<dd", 7.0, 9.0),
+        # fix tlsph/state global record: int size 64, then 7, version 10, capacity, built, 4 works
+        patch(rst, struct.pack("<i", 64) + struct.pack("<dd", 7.0, 10.0),
               struct.pack("<i", 64) + struct.pack("<dd", 7.0, 99.0))
     elif c["script"] == "die_record":
         # fix tlsph/die global record: int size (17 + 2 x 8 faces) x 8, then version 3, 8 faces

@@ -20,7 +20,9 @@ compute s all tlsph/stress
 compute F all tlsph/defgrad total
 timestep {dt}
 {extra}
-dump d all custom {out_every} out.dump id x y z c_e[*] c_e0[*] c_s[*] c_F[10] f_state[12] f_state[24]
+dump d all custom {out_every} out.dump id x y z c_e[*] c_e0[*] c_s[*] c_F[10] f_state[12] f_state[24] &
+    f_state[15] f_state[16] f_state[17] f_state[18] f_state[19] f_state[20] f_state[21] f_state[22] f_state[23] &
+    f_state[32] f_state[33] f_state[34] f_state[35] f_state[36] f_state[37]
 dump_modify d format float %.15g
 run {steps}
 """
@@ -55,6 +57,14 @@ def test_simple_shear_to_gamma_3_with_resets(tmp_path):
     np.testing.assert_allclose(d["c_e[4]"], E[0, 1], rtol=0.01)
     np.testing.assert_allclose(d["c_e[2]"], E[1, 1], rtol=0.01)
     np.testing.assert_allclose(d["c_e[1]"], 0.0, atol=0.01 * E[1, 1])
+    # each reset pushes the particle's cell forward with the reset's F: it stays the
+    # initial sphere deformed by the cumulative F of the last reset, C = F_r F_r^T
+    Fr = np.stack([d[f"f_state[{15 + k}]"] for k in range(9)], axis=1).reshape(-1, 3, 3)
+    C = np.einsum("nij,nkj->nik", Fr, Fr)
+    sym = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
+    for k, (a, b) in enumerate(sym):
+        np.testing.assert_allclose(d[f"f_state[{32 + k}]"], C[:, a, b], rtol=1e-10, atol=1e-12)
+    assert C[:, 0, 0].max() > 4.0    # the cell has been sheared (F_r xy up to gamma)
     # the since-reset shear strain drops back at each reset
     h = read_print(tmp_path / "hist.txt")
     jumps = np.nonzero(np.diff(h[:, 1]) > 0)[0] + 1
