@@ -14,17 +14,20 @@ particles' surface points (fix tlsph/die surface yes) every layer carries the sa
 the cylinder stays straight, the force is exact on average, and with friction it follows
 the slab estimate.
 """
+import sys
+
 import numpy as np
 import pytest
 
 import stlgen
-from conftest import STEEL, lmp, read_dump
+from conftest import ROOT, STEEL, lmp, read_dump
 
 L0 = 0.75
 SIGMA_Y, H = 0.5, 0.002
 
 
-def upset(tmp_path, radius, height, mu, stroke, steps, speed=20.0, method="", die=""):
+def upset(tmp_path, radius, height, mu, stroke, steps, speed=20.0, method="", die="", extra="",
+          cols=""):
     tmp_path.mkdir(parents=True, exist_ok=True)
     stlgen.write_binary(tmp_path / "plane.stl", stlgen.plane(half=20.0, n=4))
     script = f"""
@@ -53,8 +56,9 @@ variable Fl equal -f_low[3]
 fix avg all ave/time 10 10 100 v_h v_F v_Fl
 fix p all print 100 "$(f_avg[1]:%.12g) $(f_avg[2]:%.12g) $(f_avg[3]:%.12g)" file force.txt screen no
 compute st all tlsph/stress
+{extra}
 run {steps}
-write_dump all custom final.dump id x y z c_st[3] modify format float %.15g
+write_dump all custom final.dump id x y z c_st[3] {cols} modify format float %.15g
 """
     run = lmp(script, tmp_path)
     n = int(next(l.split()[1] for l in run.out.splitlines() if l.startswith("Created")
@@ -171,3 +175,43 @@ def test_surface_load_with_friction_follows_the_slab_estimate(tmp_path):
     slab = flow_stress(h0, h) * A * (1 + mu * np.sqrt(4 * A / np.pi) / (3 * h))
     ratio = F[flow] / slab[flow]
     assert flow.sum() >= 8 and np.abs(ratio - 1).max() < 0.05, ratio    # measured -0.013 to -0.021
+
+
+def test_half_height_upsetting_with_resets_keeps_volume_force_and_little_dissipation(tmp_path):
+    # the forging settings (viscosity with the volumetric switch, hourglass control 1,
+    # the volume-consistency penalty, surface loads) through 50 % height reduction with
+    # reference resets: the particles' volumes keep filling the space they occupy
+    # (compute tlsph/density against the affinely moved neighbourhood: interior median
+    # within 2 % of 1, 95th percentile within 5 %; total volume within 1 %), viscosity and
+    # hourglass control take less than 5 % of the dies' work, and the force stays within
+    # 3 % of the exact sigma A0 h0 / h on average (measured: 3 resets, crowding median
+    # 1.0000 and p95 0.003, volume 0.9993, dissipation 0.08 %, force -1.4 % on average)
+    sys.path.insert(0, str(ROOT / "examples" / "forging"))
+    import forging as fg
+    extra = """fix reset all tlsph/reset up 0.2
+compute crowd all tlsph/density affine
+compute F all tlsph/defgrad total
+compute en all tlsph/energy
+variable dis equal (c_en[4]+c_en[5])/(f_top[10]+f_low[10]+1e-30)
+fix e all print 100 "$(v_dis:%.8g) $(f_reset[1])" file energy.txt screen no"""
+    r = upset(tmp_path, radius=2.25, height=9.0, mu=0.0, stroke=4.5, steps=6500,
+              method="viscosity 0.6 0.0 switch hourglass 1 consistency 0.3", die="surface yes",
+              extra=extra, cols="c_crowd c_F[10]")
+    h, F, A0, h0 = r["h"], r["F"], r["A0"], r["h0"]
+    assert h[-1] < 0.52 * h0, h[-1]
+    dis, nres = np.loadtxt(tmp_path / "energy.txt")[-1]
+    d = r["dump"]
+    inner = fg.complete_kernel(np.c_[d["x"], d["y"], d["z"]], 2.01 * L0)
+    crowd = d["c_crowd"][inner]
+    flow = (np.log(h0 / h) > 0.05) & (np.log(h0 / h) < 0.65)    # the die stops at 0.69
+    err = F[flow] / (flow_stress(h0, h[flow]) * A0 * h0 / h[flow]) - 1
+    print(f"resets {nres:.0f} dissipation {dis:.4f} interior {inner.sum()} crowding median "
+          f"{np.median(crowd):.4f} p95 {np.percentile(np.abs(crowd - 1), 95):.4f} volume "
+          f"{d['c_F[10]'].mean():.5f} force error mean {err.mean():.4f} max {np.abs(err).max():.4f}")
+    assert nres >= 3, nres
+    assert inner.sum() > 100, inner.sum()
+    assert abs(np.median(crowd) - 1) < 0.02
+    assert np.percentile(np.abs(crowd - 1), 95) < 0.05
+    assert abs(d["c_F[10]"].mean() - 1) < 0.01
+    assert 0 < dis < 0.05, dis
+    assert abs(err.mean()) < 0.03, err.mean()
