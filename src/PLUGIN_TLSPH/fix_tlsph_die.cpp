@@ -467,8 +467,9 @@ void FixTLSPHDie::contact(int i)
       limit_weights(wts);
       const Vec3 vs = point_velocity(wts);
       // n_f turns as the centre moves over a curved die: da/dx_i = -kappa J^T F d,
-      // J = dn_f/dx_i
-      turn = kappa * (surface.normal_gradient(c).transpose() * (F * d));
+      // J = dn_f/dx_i (nothing where the reach no longer changes, kappa = 0)
+      turn = kappa > 0.0 ? Vec3(kappa * (surface.normal_gradient(c).transpose() * (F * d)))
+                         : Vec3::Zero();
       vn += c.nf.dot(vs - vi) + turn.dot(vi - vel);
       vrel = vs - vel;
     } else if (!(delta > 0.0))
