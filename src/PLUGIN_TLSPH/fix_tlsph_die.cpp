@@ -340,6 +340,15 @@ void FixTLSPHDie::init()
                         "one, or give radius (and no friction_factor or surface)");
     state = dynamic_cast<FixTLSPHState *>(fixes[0]);
   }
+  // the cell C is one per particle: dies that limit it must limit it alike
+  if (surface_load)
+    for (auto *f : modify->get_fix_by_style("^tlsph/die$")) {
+      auto *die = dynamic_cast<FixTLSPHDie *>(f);
+      if (die && die->surface_load && die->aspect != aspect)
+        error->all(FLERR, "Fix tlsph/die {}: aspect {} differs from fix {}'s {}; the dies with "
+                   "surface yes share the particles' cells and must use the same aspect",
+                   id, aspect, die->id, die->aspect);
+    }
 }
 
 void FixTLSPHDie::setup(int vflag)
