@@ -440,12 +440,7 @@ void FixTLSPHDie::contact(int i)
   if (p.allFinite()) surface.find_contacts(p, surface_load ? REACH_MAX * R : R, cand, accepted);
   TLSPH::Mat3 F, C;
   const bool spread = pair && !accepted.empty() && pair->deformation(i, F);
-  if (spread) {
-    const Contact *near = &accepted[0];
-    for (const Contact &c : accepted)
-      if (c.gap < near->gap) near = &c;
-    C = cell_shape(i, F, near->nf);
-  }
+  if (spread) C = cell_shape(i, F, accepted.front().nf);    // accepted: nearest first
   const double m = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
   const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
   const bool tally = !update->setupflag;

@@ -282,12 +282,8 @@ TEST(Tensor, LimitAspectKeepsAxesAndTheThicknessAcrossTheNormal)
     const Mat3 S = A * Vec3(half.array().square()).asDiagonal() * A.transpose();
     const Vec3 n = Vec3(u(rng), u(rng), u(rng)).normalized();
     const Mat3 L = TLSPH::limit_aspect(S, 2.0, n);
-    Vec3 st;
-    Eigen::Quaterniond q;
-    Mat3 rootL;    // half-axes of L: the stretches of its square root
-    Eigen::SelfAdjointEigenSolver<Mat3> eig(L);
-    rootL = eig.operatorSqrt();
-    ASSERT_TRUE(TLSPH::stretch_ellipsoid(rootL, st, q));
+    // half-axes of L (ascending): the square roots of its eigenvalues
+    const Vec3 st = Eigen::SelfAdjointEigenSolver<Mat3>(L).eigenvalues().cwiseSqrt();
     EXPECT_NEAR(st(2) / st(0), 2.0, 1e-10);
     EXPECT_NEAR(n.dot(L * n), n.dot(S * n), 1e-12 * n.dot(S * n));
     // the axes are S's: L commutes with S
