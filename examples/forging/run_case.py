@@ -39,17 +39,19 @@ def load_case(name):
     return mod
 
 
-def lammps_command(case, l0, out, host, nranks, stop, nframes, method="paper"):
+def lammps_command(case, l0, out, host, nranks, stop, nframes, method="paper", over=None):
     cmd = [str(ROOT / "tools" / "lmp"), "--host", host, "-np", str(nranks),
            "-in", str(HERE / case.NAME / f"in.{case.NAME}"), "-log", str(out / "log.lammps"),
            "-var", "out", str(out), "-var", "fdir", str(HERE), "-var", "stop", str(stop),
            "-var", "nframes", str(nframes), "-var", "method", method]
-    for k, v in case.vars_for(l0).items():
+    # LAMMPS keeps the first -var of a name, so an override replaces the case's value
+    for k, v in {**case.vars_for(l0), **(over or {})}.items():
         cmd += ["-var", k, f"{v:.10g}" if isinstance(v, float) else str(v)]
     return cmd
 
 
-def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, method="paper"):
+def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, method="paper",
+        over=None):
     l0 = case.RES[res]
     out.mkdir(parents=True, exist_ok=True)
     for old in list(out.glob("*.vtp")) + list(out.glob("*.dump")) + [out / "force_stroke.csv"]:
@@ -57,7 +59,7 @@ def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, metho
     t0 = time.time()
     case.make_dies(out, l0)
     t_dies = time.time() - t0
-    cmd = lammps_command(case, l0, out, host, nranks, stop, nframes, method)
+    cmd = lammps_command(case, l0, out, host, nranks, stop, nframes, method, over)
     t0 = time.time()
     with subprocess.Popen(cmd, cwd=out, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, bufsize=1) as p:
@@ -73,7 +75,7 @@ def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, metho
         sys.stderr.write("".join(tail))
         raise SystemExit(f"LAMMPS failed (rc {rc}) for {case.NAME} {res}; log in {out}/log.lammps")
     info = dict(case=case.NAME, res=res, l0=l0, method=method, host=host, mpi_ranks=nranks,
-                stop_pct=stop,
+                stop_pct=stop, overrides=over or {},
                 wall_time_s=round(wall, 2), die_generation_s=round(t_dies, 2),
                 command=" ".join(shlex.quote(c) for c in cmd))
     (out / "run.json").write_text(json.dumps(info, indent=2) + "\n")
@@ -300,6 +302,8 @@ def main(argv=None):
     ap.add_argument("--quiet", action="store_true")
     ap.add_argument("--method", default="paper", choices=["paper", "lowdiss", "consistent", "surface"],
                     help="method settings (examples/forging/method.lmp)")
+    ap.add_argument("--var", action="append", default=[], metavar="NAME=VALUE",
+                    help="set an input variable of the case (e.g. up_paper=0.3), repeatable")
     ap.add_argument("--write-doc", action="store_true",
                     help="write the quick-run table of doc/forging.md from the summaries")
     a = ap.parse_args(argv)
@@ -310,9 +314,15 @@ def main(argv=None):
     if not a.case:
         ap.error("CASE required")
     case = load_case(a.case)
+    over = {}
+    for kv in a.var:
+        k, sep, v = kv.partition("=")
+        if not sep or not k:
+            ap.error(f"--var expects NAME=VALUE, got '{kv}'")
+        over[k] = v
     out = (a.out or ROOT / "build" / "forging" / f"{a.case}-{a.res}").resolve()
     if not a.post_only:
-        run(case, a.res, a.host, a.nranks, out, a.stop, a.nframes, a.quiet, a.method)
+        run(case, a.res, a.host, a.nranks, out, a.stop, a.nframes, a.quiet, a.method, over)
     s = postprocess(case, out, a.res)
     keys = ["particles", "steps", "stroke_pct", "peak_force_kN", "resets", "die_fill_fraction",
             "flash_fraction", "max_plastic_strain", "max_abs_detF_minus_1",

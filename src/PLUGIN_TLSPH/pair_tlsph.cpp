@@ -24,6 +24,7 @@
 #include "utils.h"
 
 #include "tlsph_args.h"
+#include "tlsph_coeff.h"
 #include "tlsph_effects.h"
 
 #include <algorithm>
@@ -103,47 +104,8 @@ void PairTLSPH::settings(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   strength table: rank 0 reads and checks the CSV file, every rank gets the table
-------------------------------------------------------------------------- */
-
-FlowTable PairTLSPH::read_flow_table(const std::string &path)
-{
-  std::string msg;
-  std::vector<double> flat;
-  if (comm->me == 0) {
-    try {
-      flat = FlowTable::read_csv(path).pack();
-    } catch (std::exception &e) {
-      msg = e.what();
-    }
-  }
-  int len[2] = {(int) msg.size(), (int) flat.size()};
-  MPI_Bcast(len, 2, MPI_INT, 0, world);
-  if (len[0] > 0) {
-    msg.resize(len[0]);
-    MPI_Bcast(&msg[0], len[0], MPI_CHAR, 0, world);
-    error->all(FLERR, "Pair tlsph strength table: {}", msg);
-  }
-  flat.resize(len[1]);
-  MPI_Bcast(flat.data(), len[1], MPI_DOUBLE, 0, world);
-  FlowTable t = FlowTable::unpack(flat.data(), flat.size());
-  if (comm->me == 0)
-    utils::logmesg(lmp,
-                   "pair tlsph: flow stress table '{}': {} strains ({:.6g} to {:.6g}), {} "
-                   "strain rates ({:.6g} to {:.6g}), {} temperatures ({:.6g} to {:.6g})\n",
-                   path, t.size(FlowTable::STRAIN), t.lowest(FlowTable::STRAIN),
-                   t.highest(FlowTable::STRAIN), t.size(FlowTable::RATE),
-                   std::exp(t.lowest(FlowTable::RATE)), std::exp(t.highest(FlowTable::RATE)),
-                   t.size(FlowTable::TEMPERATURE), t.lowest(FlowTable::TEMPERATURE),
-                   t.highest(FlowTable::TEMPERATURE));
-  return t;
-}
-
-/* ----------------------------------------------------------------------
-   pair_coeff I I rho0 R E E nu NU [skr S] [eos log|linear]
-              [strength elastic | j2 sigma_y H | johnson_cook A B n C epsdot0 T0 Tmelt m |
-                        table file.csv]
-              [viscosity q1 q2 [switch]] [hourglass Hg [elastic]]
+   pair_coeff I I rho0 R E E nu NU [sub-model keywords]: the types I get one material;
+   its keywords and their checks are in tlsph_coeff.cpp
 ------------------------------------------------------------------------- */
 
 void PairTLSPH::coeff(int narg, char **arg)
@@ -165,136 +127,7 @@ void PairTLSPH::coeff(int narg, char **arg)
     error->all(FLERR, "Pair tlsph coefficients are per type: use pair_coeff I I (got {} {})",
                arg[0], arg[1]);
 
-  Material m;
-  auto num = [&](int k, const char *what) {
-    if (k >= narg) error->all(FLERR, "Pair tlsph: missing value for {}", what);
-    return arg_number(lmp, "pair_coeff tlsph", what, arg[k]);
-  };
-  bool have_rho = false, have_E = false, have_nu = false;
-  std::string table_file;
-  int k = 2;
-  while (k < narg) {
-    const std::string key = arg[k];
-    if (key == "rho0") {
-      m.rho0 = num(k + 1, "rho0"); have_rho = true; k += 2;
-    } else if (key == "E") {
-      m.E = num(k + 1, "E"); have_E = true; k += 2;
-    } else if (key == "nu") {
-      m.nu = num(k + 1, "nu"); have_nu = true; k += 2;
-    } else if (key == "skr") {
-      m.skr = num(k + 1, "skr"); k += 2;
-    } else if (key == "eos") {
-      if (k + 1 >= narg) error->all(FLERR, "Pair tlsph: missing value for eos");
-      const std::string e = arg[k + 1];
-      if (e == "log") m.eos = EOSKind::LOG;
-      else if (e == "linear") m.eos = EOSKind::LINEAR;
-      else error->all(FLERR, "Pair tlsph eos '{}' unknown; expected log or linear", e);
-      k += 2;
-    } else if (key == "strength") {
-      if (k + 1 >= narg) error->all(FLERR, "Pair tlsph: missing value for strength");
-      const std::string s = arg[k + 1];
-      if (s == "elastic") {
-        m.strength = StrengthKind::ELASTIC; k += 2;
-      } else if (s == "j2") {
-        m.strength = StrengthKind::J2;
-        m.sigma_y = num(k + 2, "strength j2 sigma_y");
-        m.H = num(k + 3, "strength j2 H");
-        if (m.sigma_y <= 0.0) error->all(FLERR, "Pair tlsph strength j2 sigma_y must be > 0");
-        if (m.H < 0.0) error->all(FLERR, "Pair tlsph strength j2 H must be >= 0");
-        k += 4;
-      } else if (s == "johnson_cook") {
-        m.strength = StrengthKind::JOHNSON_COOK;
-        m.jc_A = num(k + 2, "johnson_cook A");
-        m.jc_B = num(k + 3, "johnson_cook B");
-        m.jc_n = num(k + 4, "johnson_cook n");
-        m.jc_C = num(k + 5, "johnson_cook C");
-        m.jc_epsdot0 = num(k + 6, "johnson_cook epsdot0");
-        m.jc_T0 = num(k + 7, "johnson_cook T0");
-        m.jc_Tmelt = num(k + 8, "johnson_cook Tmelt");
-        m.jc_m = num(k + 9, "johnson_cook m");
-        if (m.jc_A <= 0.0) error->all(FLERR, "Pair tlsph johnson_cook A must be > 0");
-        if (m.jc_epsdot0 <= 0.0) error->all(FLERR, "Pair tlsph johnson_cook epsdot0 must be > 0");
-        if (m.jc_Tmelt <= m.jc_T0) error->all(FLERR, "Pair tlsph johnson_cook Tmelt must be > T0");
-        k += 10;
-      } else if (s == "table") {
-        if (k + 2 >= narg) error->all(FLERR, "Pair tlsph: missing file name for strength table");
-        m.strength = StrengthKind::TABLE;
-        table_file = arg[k + 2];
-        m.table = std::make_shared<const FlowTable>(read_flow_table(table_file));
-        k += 3;
-      } else
-        error->all(FLERR,
-                   "Pair tlsph strength '{}' unknown; expected elastic, j2, johnson_cook or table",
-                   s);
-    } else if (key == "temperature") {
-      m.T_init = num(k + 1, "temperature");
-      m.T_given = true;
-      k += 2;
-    } else if (key == "heating") {
-      m.heat_beta = num(k + 1, "heating beta");
-      m.heat_cp = num(k + 2, "heating cp");
-      if (m.heat_beta < 0.0 || m.heat_beta > 1.0)
-        error->all(FLERR, "Pair tlsph heating beta must be in [0, 1], got {}", m.heat_beta);
-      if (m.heat_cp <= 0.0) error->all(FLERR, "Pair tlsph heating cp must be > 0, got {}", m.heat_cp);
-      k += 3;
-    } else if (key == "consistency") {
-      m.consistency = num(k + 1, "consistency kc");
-      if (m.consistency < 0.0)
-        error->all(FLERR, "Pair tlsph consistency kc must be >= 0, got {}", m.consistency);
-      k += 2;
-    } else if (key == "failure") {
-      if (k + 2 >= narg) error->all(FLERR, "Pair tlsph failure needs a kind and a value");
-      const std::string kind = arg[k + 1];
-      const double v = num(k + 2, "failure value");
-      if (v <= 0.0) error->all(FLERR, "Pair tlsph failure {} must be > 0, got {}", kind, v);
-      if (kind == "plastic_strain") m.fail_plastic = v;
-      else if (kind == "stretch") m.fail_stretch = v;
-      else
-        error->all(FLERR, "Pair tlsph failure kind '{}' unknown; expected plastic_strain or stretch",
-                   kind);
-      k += 3;
-    } else if (key == "viscosity") {
-      m.q1 = num(k + 1, "viscosity q1");
-      m.q2 = num(k + 2, "viscosity q2");
-      if (m.q1 < 0.0 || m.q2 < 0.0) error->all(FLERR, "Pair tlsph viscosity q1 and q2 must be >= 0");
-      k += 3;
-      if (k < narg && strcmp(arg[k], "switch") == 0) {
-        m.visc_switch = true;
-        k++;
-      }
-    } else if (key == "hourglass") {
-      m.Hg = num(k + 1, "hourglass Hg");
-      if (m.Hg < 0.0) error->all(FLERR, "Pair tlsph hourglass Hg must be >= 0, got {}", m.Hg);
-      k += 2;
-      if (k < narg && strcmp(arg[k], "elastic") == 0) {
-        m.hg_elastic = true;
-        k++;
-      }
-    } else
-      error->all(FLERR,
-                 "Unknown pair_coeff tlsph keyword '{}'; expected rho0, E, nu, skr, eos, "
-                 "strength, temperature, heating, failure, viscosity, hourglass or consistency",
-                 key);
-  }
-  if (!have_rho || !have_E || !have_nu)
-    error->all(FLERR, "Pair tlsph pair_coeff needs rho0, E and nu");
-  if (m.rho0 <= 0.0) error->all(FLERR, "Pair tlsph rho0 must be > 0, got {}", m.rho0);
-  if (m.E <= 0.0) error->all(FLERR, "Pair tlsph E must be > 0, got {}", m.E);
-  if (m.nu <= -1.0 || m.nu >= 0.5)
-    error->all(FLERR, "Pair tlsph nu must be in (-1, 0.5), got {}", m.nu);
-  if (m.skr <= 1.0) error->all(FLERR, "Pair tlsph skr must be > 1, got {}", m.skr);
-  if (!m.T_given) m.T_init = (m.strength == StrengthKind::JOHNSON_COOK) ? m.jc_T0 : 0.0;
-  if (m.strength == StrengthKind::TABLE && !m.T_given && m.table->size(FlowTable::TEMPERATURE) > 1)
-    error->all(FLERR,
-               "Pair tlsph strength table '{}': the table's flow stress depends on temperature "
-               "({:.6g} to {:.6g}); give the initial temperature with temperature T",
-               table_file, m.table->lowest(FlowTable::TEMPERATURE),
-               m.table->highest(FlowTable::TEMPERATURE));
-  if (m.heat_beta > 0.0 && m.strength == StrengthKind::ELASTIC)
-    error->all(FLERR, "Pair tlsph heating needs a plastic strength model (j2, johnson_cook or "
-                      "table)");
-  m.derive();
-  m.set = true;
+  const Material m = read_coeff(lmp, narg, arg, 2);    // tlsph_coeff.cpp: the sub-models
   for (int i = ilo; i <= ihi; i++) {
     mat[i] = m;
     for (int j = 1; j <= atom->ntypes; j++) setflag[i][j] = setflag[j][i] = (mat[j].set ? 1 : 0);

@@ -124,7 +124,6 @@ class PairTLSPH : public Pair {
   double reset_up, reset_length;
   int nmax_trip;
   void report_bad(const std::vector<tagint> &, const char *);
-  TLSPH::FlowTable read_flow_table(const std::string &);
   double support_radius(int i) const;
   std::vector<double> l0_local;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
   bool spacing_stale;
