@@ -288,6 +288,12 @@ void FixTLSPHDie::load_mesh(double scale, const Vec3 &axis, double angle, const 
   MPI_Bcast(mesh.faces.data(), 3 * sizes[1], MPI_INT, 0, world);
 
   surface.place(std::move(mesh), scale, axis, angle, shift);
+  if (!std::isfinite(surface.area()) || !surface.lower().allFinite() ||
+      !surface.upper().allFinite())
+    error->all(FLERR,
+               "Fix tlsph/die {}: '{}' placed with scale {}, rotate and translate has "
+               "coordinates or an area that overflow (area {}); check scale and translate",
+               id, file, scale, surface.area());
   const int flipped = surface_load || oriented ? surface.analyse(surface_load, oriented) : 0;
   if (oriented && flipped > 0)
     error->all(FLERR,

@@ -55,6 +55,9 @@ FixTLSPHIntegrate::FixTLSPHIntegrate(LAMMPS *lmp, int narg, char **arg) :
                  arg[iarg]);
     iarg += 2;
   }
+  if (dtmax > 0.0 && cfl == 0.0)
+    error->all(FLERR, "Fix tlsph/integrate dtmax caps the cfl step: give cfl too (without cfl "
+                      "the step is LAMMPS's timestep)");
   time_integrate = 1;
   vector_flag = 1;
   size_vector = 2;

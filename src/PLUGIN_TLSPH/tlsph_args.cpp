@@ -8,6 +8,9 @@
 #include "lammps.h"
 #include "utils.h"
 
+#include <cmath>
+#include <cstdlib>
+
 using namespace LAMMPS_NS;
 
 double TLSPH::arg_number(LAMMPS *lmp, const std::string &style, const std::string &key,
@@ -15,7 +18,10 @@ double TLSPH::arg_number(LAMMPS *lmp, const std::string &style, const std::strin
 {
   if (!word || !utils::is_double(word))
     lmp->error->all(FLERR, "{} {}: expected a number, got '{}'", style, key, word ? word : "");
-  return utils::numeric(FLERR, word, false, lmp);
+  const double v = std::strtod(word, nullptr);
+  if (!std::isfinite(v))
+    lmp->error->all(FLERR, "{} {}: expected a finite number, got '{}'", style, key, word);
+  return v;
 }
 
 bigint TLSPH::arg_integer(LAMMPS *lmp, const std::string &style, const std::string &key,

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <sys/stat.h>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -237,6 +238,12 @@ Mesh parse_stl(const char *data, std::size_t size, const std::string &name)
 
 Mesh read_stl(const std::string &path)
 {
+  // a FIFO would block and a device (/dev/zero) never end: only regular files are read
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0)
+    throw std::runtime_error("cannot open STL file '" + path + "': " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw std::runtime_error("STL file '" + path + "' is not a regular file");
   FILE *fp = fopen(path.c_str(), "rb");
   if (!fp) throw std::runtime_error("cannot open STL file '" + path + "': " + std::strerror(errno));
   std::string content;
