@@ -259,6 +259,8 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
                                          FixTLSPHState::NSTATE);
   }
 
+  if (!state->built) check_coincident(ilist, inum, numneigh, firstneigh);
+
   // broken bonds never heal: their tags follow the active partners and are excluded
   std::vector<std::vector<tagint>> broken(nlocal);
   for (int i = 0; i < nlocal; i++)
@@ -292,8 +294,6 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     if (dim == 2) M(2, 2) = 1.0;
     return n;
   };
-
-
 
   // a particle whose neighbourhood degenerated (sharp sheared corners at a reset) widens
   // its support in steps of 20 %
@@ -349,6 +349,41 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   report_bad(few, "too few partners for a kernel correction (pseudo-inverse used)");
   state->built = 1;
   resolve_partners();
+}
+
+// particles created twice in the same place (a lattice filled twice) have a bond of no
+// length, which carries no force: the pair would run with both, silently
+void PairTLSPH::check_coincident(const int *ilist, int inum, const int *numneigh,
+                                 int *const *firstneigh)
+{
+  double **x = atom->x;
+  const int gbit = state->groupbit;
+  bigint n = 0;
+  tagint first = MAXTAGINT;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (!(atom->mask[i] & gbit)) continue;
+    const double tiny = 1.0e-9 * support_radius(i);
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = firstneigh[i][jj] & NEIGHMASK;
+      if (!(atom->mask[j] & gbit)) continue;
+      const Vec3 d(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+      if (d.norm() < tiny) {
+        n++;
+        first = std::min(first, atom->tag[i]);
+        break;
+      }
+    }
+  }
+  bigint nall;
+  tagint firstall;
+  MPI_Allreduce(&n, &nall, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  MPI_Allreduce(&first, &firstall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (nall > 0)
+    error->all(FLERR,
+               "Pair tlsph: {} particles sit at the same position as another particle (atom {} "
+               "the first): were atoms created twice in the same place?",
+               nall, firstall);
 }
 
 double PairTLSPH::volume_fraction(int i, const int *jlist, int jnum, const double *vol,

@@ -118,6 +118,7 @@ class PairTLSPH : public Pair {
   void unpack_reverse_comm(int, int *, double *) override;
   void tally_hourglass_work(bool advance);
   void resolve_partners();
+  void check_coincident(const int *ilist, int inum, const int *numneigh, int *const *firstneigh);
   bool correct_gradients(int i);
   static bool well_shaped(const TLSPH::Mat3 &M, int n, int dim);
   static double damping_dt_limit(const TLSPH::Mat3 &damp, double mi);

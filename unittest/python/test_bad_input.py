@@ -110,6 +110,8 @@ CASES = [
          ["strength j2 H: expected a number, got 'hard'"], number=True),
     case("pc_E_infinite", PAIR, dict(coeff="1 1 rho0 7.7e-6 E 1e999 nu 0.3"),
          ["E: expected a finite number, got '1e999'"], number=True),
+    case("pc_atoms_twice", PAIR, dict(extra="create_atoms 1 box"),
+         ["sit at the same position as another particle", "created twice"]),
     case("pc_rho0_no_value", PAIR, dict(coeff="1 1 E 210 nu 0.3 rho0"), ["missing value for rho0"]),
     case("pc_no_nu", PAIR, dict(coeff="1 1 rho0 7.7e-6 E 210"), ["rho0, E and nu"]),
     case("pc_nu_minus_one", PAIR, dict(coeff="1 1 rho0 7.7e-6 E 210 nu -1"), ["nu must be in"]),
