@@ -46,7 +46,8 @@ bool write_vtp(const std::string &path, const Mesh &mesh, const Vec3 &shift,
   fprintf(fp, "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
   for (int f = 0; f < nf; f++) fprintf(fp, "%d\n", 3 * (f + 1));
   fprintf(fp, "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n");
-  return fclose(fp) == 0;
+  const bool written = !ferror(fp);    // a full disk shows here or in the last flush
+  return fclose(fp) == 0 && written;
 }
 
 }    // namespace TLSPH
