@@ -16,6 +16,7 @@
 #include "error.h"
 #include "fix_tlsph_state.h"
 #include "force.h"
+#include "group.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
@@ -148,6 +149,13 @@ void PairTLSPH::init_style()
   if (fixes.size() != 1)
     error->all(FLERR, "Pair tlsph requires one fix tlsph/state, e.g. 'fix state all tlsph/state'");
   state = dynamic_cast<FixTLSPHState *>(fixes[0]);
+  // LAMMPS gives a fix its restart data by ID: under another ID the state is new
+  if (!restart_state_id.empty() && !state->built && restart_state_id != state->id)
+    error->all(FLERR,
+               "Pair tlsph: the restart file holds the particles' reference configuration and "
+               "history in fix tlsph/state '{}', but this input defines it as '{}'; use 'fix {} "
+               "{} tlsph/state' to continue the run (under another ID the history is lost)",
+               restart_state_id, state->id, restart_state_id, group->names[state->igroup]);
   if (!atom->rmass_flag)
     for (int t = 1; t <= atom->ntypes; t++)
       if (mat[t].set && !atom->mass_setflag[t])
@@ -171,6 +179,12 @@ void PairTLSPH::init_style()
     hloc[atom->type[i]] = std::max(hloc[atom->type[i]], support_radius(i));
   }
   MPI_Allreduce(hloc.data(), hall.data(), nt + 1, MPI_DOUBLE, MPI_MAX, world);
+  if (*std::max_element(hall.begin(), hall.end()) <= 0.0)
+    error->all(FLERR,
+               "Pair tlsph: the group '{}' of fix {} holds no particle of a type with "
+               "pair_coeff, so there is no support radius to size the cutoff; create the "
+               "particles before the run or check the group",
+               group->names[state->igroup], state->id);
   hmax_type = hall;
 }
 
@@ -1098,7 +1112,8 @@ double PairTLSPH::damping_dt_limit(const Mat3 &damp, double mi)
 ------------------------------------------------------------------------- */
 
 static constexpr int RESTART_MAGIC = 0x544c5348;    // "TLSH"
-static constexpr int RESTART_VERSION = 3;    // 3: flow stress tables; 2 is read too
+// 3: flow stress tables; 4: the ID of the state fix that holds the particles' history
+static constexpr int RESTART_VERSION = 4;    // 2 and 3 are read too
 
 template <class T> static double to_double(const T &x)
 {
@@ -1141,6 +1156,11 @@ void PairTLSPH::write_restart(FILE *fp)
     fwrite(&n, sizeof(int), 1, fp);
     fwrite(flat.data(), sizeof(double), n, fp);
   }
+  // the state fix's ID, where it holds a history (after the first partner build)
+  const std::string sid = state && state->built ? state->id : "";
+  const int slen = sid.size();
+  fwrite(&slen, sizeof(int), 1, fp);
+  fwrite(sid.data(), 1, slen, fp);
 }
 
 void PairTLSPH::read_restart(FILE *fp)
@@ -1203,6 +1223,12 @@ void PairTLSPH::read_restart(FILE *fp)
   }
   for (int i = 0; i <= n; i++)
     for (int j = 0; j <= n; j++) setflag[i][j] = (i > 0 && j > 0 && mat[i].set && mat[j].set);
+  int slen = 0;
+  if (comm->me == 0 && restart_version >= 4) utils::sfread(FLERR, &slen, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&slen, 1, MPI_INT, 0, world);
+  restart_state_id.assign(slen, '\0');
+  if (comm->me == 0 && slen > 0) utils::sfread(FLERR, restart_state_id.data(), 1, slen, fp, nullptr, error);
+  MPI_Bcast(restart_state_id.data(), slen, MPI_CHAR, 0, world);
 }
 
 void PairTLSPH::write_restart_settings(FILE *fp)
@@ -1217,11 +1243,11 @@ void PairTLSPH::read_restart_settings(FILE *fp)
   int head[3] = {0, 0, 0};
   if (comm->me == 0) {
     utils::sfread(FLERR, head, sizeof(int), 3, fp, nullptr, error);
-    if (head[0] == RESTART_MAGIC && (head[1] == 2 || head[1] == RESTART_VERSION))
+    if (head[0] == RESTART_MAGIC && head[1] >= 2 && head[1] <= RESTART_VERSION)
       utils::sfread(FLERR, &cut_factor, sizeof(double), 1, fp, nullptr, error);
   }
   MPI_Bcast(head, 3, MPI_INT, 0, world);
-  if (head[0] != RESTART_MAGIC || (head[1] != 2 && head[1] != RESTART_VERSION))
+  if (head[0] != RESTART_MAGIC || head[1] < 2 || head[1] > RESTART_VERSION)
     error->all(FLERR,
                "Pair tlsph: the restart file's pair section has layout version {}, this plugin "
                "reads versions 2 to {}; rerun from the input with this plugin version",

@@ -81,6 +81,7 @@ class PairTLSPH : public Pair {
   TLSPH::Kernel kernel;
   std::vector<TLSPH::Material> mat;    // per type, 1-based
   int restart_version = 0;             // layout of the restart file being read
+  std::string restart_state_id;        // its state fix's ID (empty: none or not built)
   class NeighList *list_build;         // occasional full list used to build partners
   int tally_requested;
   bool seed_hg;    // this force computation built the partners (no last hourglass force)

@@ -112,6 +112,8 @@ CASES = [
          ["E: expected a finite number, got '1e999'"], number=True),
     case("pc_atoms_twice", PAIR, dict(extra="create_atoms 1 box"),
          ["sit at the same position as another particle", "created twice"]),
+    case("pc_empty_group", PAIR, dict(state="group nobody empty\nfix state nobody tlsph/state"),
+         ["group 'nobody'", "holds no particle"]),
     case("pc_rho0_no_value", PAIR, dict(coeff="1 1 E 210 nu 0.3 rho0"), ["missing value for rho0"]),
     case("pc_no_nu", PAIR, dict(coeff="1 1 rho0 7.7e-6 E 210"), ["rho0, E and nu"]),
     case("pc_nu_minus_one", PAIR, dict(coeff="1 1 rho0 7.7e-6 E 210 nu -1"), ["nu must be in"]),
@@ -332,6 +334,9 @@ CASES = [
          script="integrate_record"),
     case("restart_die_other_mesh", "tlsph/die", None, ["restart file has a die with 8 faces", "has 2"],
          script="die_mesh"),
+    case("restart_state_other_id", "pair tlsph", None,
+         ["holds the particles' reference configuration and history in fix tlsph/state 'state'",
+          "defines it as 'hist'"], script="state_id"),
     case("restart_other_lammps", "restart file", None, ["Invalid flag in header section of restart file"],
          script="other_lammps"),
 ]
@@ -396,7 +401,10 @@ def scripted(c, tmp_path):
     elif c["script"] == "die_mesh":
         stlgen.write_ascii(tmp_path / "coarse.stl", stlgen.plane(half=10.0, n=1, z=-0.5))
         stl = "coarse.stl"
-    return lmp(RESTART_READ.format(stl=stl), tmp_path, check=False, host=host)
+    read = RESTART_READ.format(stl=stl)
+    if c["script"] == "state_id":    # the state fix defined again under another ID
+        read = read.replace("fix state all tlsph/state", "fix hist all tlsph/state")
+    return lmp(read, tmp_path, check=False, host=host)
 
 
 HOST_VERSIONS = {"pypi": 20250722, "debian": 20250204}
