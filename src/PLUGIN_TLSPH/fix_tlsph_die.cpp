@@ -158,8 +158,10 @@ void FixTLSPHDie::parse_keywords(int narg, char **arg)
     return value;
   };
 
+  TLSPH::KeywordSet given(lmp, "Fix tlsph/die");
   while (iarg < narg) {
     const std::string key = arg[iarg];
+    if (key != "velocity" && key != "move") given.once(key == "offset" ? "translate" : key);
     if (key == "scale") {
       need(iarg, 1, "scale");
       scale = positive(num(iarg + 1), "scale");

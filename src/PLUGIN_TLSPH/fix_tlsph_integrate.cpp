@@ -39,9 +39,11 @@ FixTLSPHIntegrate::FixTLSPHIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), cfl(0.0), dtmax(0.0), dtlimit(0.0), dtlimit_read(0.0),
     frestart(nullptr), nmax(atom->nmax), pair(nullptr)
 {
+  TLSPH::KeywordSet given(lmp, "Fix tlsph/integrate");
   int iarg = 3;
   while (iarg < narg) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/integrate", error);
+    given.once(arg[iarg]);
     if (strcmp(arg[iarg], "cfl") == 0) {
       cfl = TLSPH::arg_number(lmp, "fix tlsph/integrate", "cfl", arg[iarg + 1]);
       if (cfl <= 0.0 || cfl > 1.0)

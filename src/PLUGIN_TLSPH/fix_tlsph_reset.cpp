@@ -35,9 +35,11 @@ FixTLSPHReset::FixTLSPHReset(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), up(0.0), length(0.0), every(0), scope_all(false), nbody(1),
     nresets(0), last_step(-1), last_count(0), pair(nullptr), state(nullptr)
 {
+  KeywordSet given(lmp, "Fix tlsph/reset");
   for (int iarg = 3; iarg < narg; iarg += 2) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/reset", error);
     const std::string key = arg[iarg];
+    given.once(key);
     if (key == "up") {
       up = arg_number(lmp, "fix tlsph/reset", key, arg[iarg + 1]);
       if (up <= 0.0) error->all(FLERR, "Fix tlsph/reset up must be > 0, got {}", arg[iarg + 1]);

@@ -46,10 +46,12 @@ FixTLSPHSelfContact::FixTLSPHSelfContact(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), Ec(0.0), Hp(1.0), radius(0.0), damping(0.0), state(nullptr),
     list(nullptr), peratom(nullptr), events(0.0), econtact(0.0), reduced(0)
 {
+  TLSPH::KeywordSet given(lmp, "Fix tlsph/selfcontact");
   int iarg = 3;
   while (iarg < narg) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/selfcontact", error);
     const std::string key = arg[iarg];
+    given.once(key);
     double *dest = key == "stiffness" ? &Ec : key == "hertz" ? &Hp : key == "radius" ? &radius
         : key == "damping" ? &damping : nullptr;
     if (!dest)

@@ -33,8 +33,10 @@ FixTLSPHState::FixTLSPHState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), state(nullptr), npartner(nullptr), partner(nullptr), bond(nullptr),
     jlocal(nullptr), maxpartner(1), built(0), volume_given(0.0), nmax(0)
 {
+  TLSPH::KeywordSet given(lmp, "Fix tlsph/state");
   int iarg = 3;
   while (iarg < narg) {
+    given.once(arg[iarg]);
     if (strcmp(arg[iarg], "volume") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix tlsph/state volume", error);
       volume_given = TLSPH::arg_number(lmp, "fix tlsph/state", "volume", arg[iarg + 1]);

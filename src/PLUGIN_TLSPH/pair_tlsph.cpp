@@ -88,8 +88,10 @@ PairTLSPH::~PairTLSPH()
 
 void PairTLSPH::settings(int narg, char **arg)
 {
+  KeywordSet given(lmp, "Pair tlsph pair_style");
   for (int iarg = 0; iarg < narg; iarg += 2) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style tlsph", error);
+    given.once(arg[iarg]);
     if (strcmp(arg[iarg], "kernel") == 0) {
       if (!parse_kernel(arg[iarg + 1], kernel.kind))
         error->all(FLERR, "Pair tlsph kernel '{}' unknown; expected wendland, cubic or spiky",

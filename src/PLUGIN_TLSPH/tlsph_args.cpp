@@ -31,3 +31,9 @@ bigint TLSPH::arg_integer(LAMMPS *lmp, const std::string &style, const std::stri
     lmp->error->all(FLERR, "{} {}: expected an integer, got '{}'", style, key, word ? word : "");
   return utils::bnumeric(FLERR, word, false, lmp);
 }
+
+void TLSPH::KeywordSet::once(const std::string &key)
+{
+  if (!seen.insert(key).second)
+    lmp->error->all(FLERR, "{}: '{}' is given twice; give it once", style, key);
+}

@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstring>
 #include <mpi.h>
-#include <set>
 
 using namespace LAMMPS_NS;
 
@@ -28,7 +27,7 @@ struct Words {
   int narg;
   char **arg;
   int k;
-  std::set<std::string> seen;    // keywords (and failure kinds) given so far
+  KeywordSet seen;               // keywords (and failure kinds) given so far
   std::string table_file;        // strength table's file, for the checks across sub-models
 
   Error *error() const { return lmp->error; }
@@ -51,12 +50,7 @@ struct Words {
     k++;
     return true;
   }
-  void once(const std::string &name)
-  {
-    if (!seen.insert(name).second)
-      error()->all(FLERR, "Pair tlsph: '{}' is given twice in one pair_coeff line; give it once",
-                   name);
-  }
+  void once(const std::string &name) { seen.once(name); }
 };
 
 struct Reader {
@@ -252,7 +246,7 @@ const Reader KEYWORDS[] = {
 // checks that need more than one sub-model
 void check_together(Words &w, Material &m)
 {
-  if (!w.seen.count("rho0") || !w.seen.count("E") || !w.seen.count("nu"))
+  if (!w.seen.given("rho0") || !w.seen.given("E") || !w.seen.given("nu"))
     w.error()->all(FLERR, "Pair tlsph pair_coeff needs rho0, E and nu");
   if (!m.T_given) m.T_init = (m.strength == StrengthKind::JOHNSON_COOK) ? m.jc_T0 : 0.0;
   if (m.strength == StrengthKind::TABLE && !m.T_given && m.table->size(FlowTable::TEMPERATURE) > 1)
@@ -271,7 +265,7 @@ void check_together(Words &w, Material &m)
 
 Material read_coeff(LAMMPS *lmp, int narg, char **arg, int first)
 {
-  Words w{lmp, narg, arg, first, {}, {}};
+  Words w{lmp, narg, arg, first, KeywordSet(lmp, "Pair tlsph pair_coeff"), {}};
   Material m;
   while (w.k < narg) {
     const std::string key = arg[w.k++];
