@@ -56,7 +56,8 @@ sanitize: $(HOSTS_ENV)
 stability: build-pypi
 	@rc=0; TLSPH_STABILITY_FULL=1 TLSPH_HOST=pypi TLSPH_BUILD_DIR=$(CURDIR)/build/pypi \
 	  $(TLSPH_CACHE)/venv-pypi/bin/python -m pytest -q -rxX unittest/python/test_stability.py \
-	  unittest/python/test_bad_input.py unittest/python/test_kill_restart.py || rc=1; \
+	  unittest/python/test_bad_input.py unittest/python/test_kill_restart.py \
+	  unittest/python/test_ranks.py || rc=1; \
 	$(TLSPH_CACHE)/venv-pypi/bin/python tools/stability_doc.py; exit $$rc
 
 clean:
