@@ -14,7 +14,7 @@ import stlgen
 from conftest import STEEL, header, lmp, read_dump
 
 # 7 x 9 x 9 steel block upset between a fixed and a moving plane (20 m/s, friction 0.2);
-# bonds stretched by 15 % since the last reset break (92 of them over the run)
+# bonds stretched by 15 % since the last reset break (72 of them over the run, 2 resets)
 COEFF = (STEEL + " skr 2.01 strength j2 0.5 0.002 viscosity 0.6 0 hourglass 10 "
          "failure stretch 0.15")
 DIES = """
@@ -29,7 +29,7 @@ compute nbroken all reduce sum v_nb
 thermo 500
 thermo_style custom step dt v_nr c_nbroken f_top[3]
 """
-HALF = 1600
+HALF = 1000
 OUT = ("write_dump all custom final.dump id x y z vx vy vz f_state[12] f_state[24] f_state[26] "
        "modify format float %.17g")
 

@@ -64,7 +64,7 @@ def test_missing_file(tmp_path):
 def test_unreadable_file(tmp_path):
     (tmp_path / "dir.stl").mkdir()
     e = error_line(lmp(SCENE.format(file="dir.stl"), tmp_path, check=False))
-    assert "Fix tlsph/die" in e and "cannot read STL file 'dir.stl': Is a directory" in e
+    assert "Fix tlsph/die" in e and "STL file 'dir.stl' is not a regular file" in e
 
 
 def test_truncated_binary(tmp_path):
