@@ -33,16 +33,12 @@ struct Words {
   Error *error() const { return lmp->error; }
   bool left(int n) const { return k + n <= narg; }
   // the next word as a number; what names it in the messages ("strength j2 H")
-  double number(const char *what)
-  {
-    if (k >= narg) error()->all(FLERR, "Pair tlsph: missing value for {}", what);
-    return arg_number(lmp, "pair_coeff tlsph", what, arg[k++]);
-  }
-  std::string word(const char *what)
+  const char *word(const char *what)
   {
     if (k >= narg) error()->all(FLERR, "Pair tlsph: missing value for {}", what);
     return arg[k++];
   }
+  double number(const char *what) { return arg_number(lmp, "pair_coeff tlsph", what, word(what)); }
   // an optional flag word after a keyword's values
   bool flag(const char *name)
   {
@@ -50,7 +46,6 @@ struct Words {
     k++;
     return true;
   }
-  void once(const std::string &name) { seen.once(name); }
 };
 
 struct Reader {
@@ -72,7 +67,7 @@ void choose(Words &w, Material &m, const char *what, const Reader (&table)[N], b
   const std::string kind = w.word(what);
   for (const Reader &r : table)
     if (kind == r.name) {
-      if (once_per_kind) w.once(std::string(what) + " " + kind);
+      if (once_per_kind) w.seen.once(std::string(what) + " " + kind);
       r.read(w, m);
       return;
     }
@@ -243,7 +238,7 @@ const Reader KEYWORDS[] = {
     {"consistency", read_consistency},
 };
 
-// checks that need more than one sub-model
+// the defaults and checks that need more than one sub-model
 void check_together(Words &w, Material &m)
 {
   if (!w.seen.given("rho0") || !w.seen.given("E") || !w.seen.given("nu"))
@@ -275,7 +270,7 @@ Material read_coeff(LAMMPS *lmp, int narg, char **arg, int first)
     if (!r)
       lmp->error->all(FLERR, "Unknown pair_coeff tlsph keyword '{}'; expected {}", key,
                       names(KEYWORDS));
-    if (key != "failure") w.once(key);    // failure: once per kind
+    if (key != "failure") w.seen.once(key);    // failure: once per kind
     r->read(w, m);
   }
   check_together(w, m);

@@ -34,12 +34,13 @@ OUT = ("write_dump all custom final.dump id x y z vx vy vz f_state[12] f_state[2
        "modify format float %.17g")
 
 
-def scene(pre="", mid=""):
+def scene(pre="", mid="", end=f"run {HALF}\n{OUT}"):
+    """The upsetting: pre before the box, mid after the first half, end after it."""
     text = header(box="-8 14 -8 14 -1 10", region="0 6 0 8 0 8", coeff=COEFF) + DIES
     text = text.replace("comm_modify vel yes\n", "comm_modify vel yes\n" + pre)
     # create_atoms numbers atoms by rank; sorted in space, the IDs are the same on any count
     text = text.replace("pair_style tlsph", "reset_atoms id sort yes\npair_style tlsph")
-    return text + f"run {HALF}\n{mid}run {HALF}\n{OUT}\n"
+    return text + f"run {HALF}\n{mid}{end}\n"
 
 
 RESTART = f"""
@@ -52,16 +53,25 @@ run {HALF}
 """
 
 
-def final(path):
-    return read_dump(path / "final.dump")
+def run(path, script, nranks=1):
+    stlgen.write_ascii(path / "plane.stl", stlgen.plane(half=30.0, n=2, z=-0.5))
+    lmp(script, path, np_ranks=nranks)
+
+
+def assert_same_end(reference, path, keys):
+    """The run in path ended where the reference did: keys equal, positions to 1e-8 mm."""
+    b = read_dump(path / "final.dump")
+    for k in keys:
+        np.testing.assert_array_equal(reference[k], b[k], k)
+    for c in "xyz":
+        assert np.abs(reference[c] - b[c]).max() < 1e-9 * 10, c
 
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
     d = tmp_path_factory.mktemp("np1")
-    stlgen.write_ascii(d / "plane.stl", stlgen.plane(half=30.0, n=2, z=-0.5))
-    lmp(scene(), d)
-    return final(d)
+    run(d, scene())
+    return read_dump(d / "final.dump")
 
 
 FULL = os.environ.get("TLSPH_STABILITY_FULL", "") not in ("", "0")
@@ -88,23 +98,13 @@ def test_reference_scene_exercises_resets_and_failure(reference):
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_same_result_on_other_rank_counts_and_decompositions(tmp_path, reference, name):
     nranks, script = VARIANTS[name]
-    stlgen.write_ascii(tmp_path / "plane.stl", stlgen.plane(half=30.0, n=2, z=-0.5))
-    lmp(script, tmp_path, np_ranks=nranks)
-    b = final(tmp_path)
-    np.testing.assert_array_equal(reference["id"], b["id"])
-    np.testing.assert_array_equal(reference["f_state[24]"], b["f_state[24]"])    # resets
-    np.testing.assert_array_equal(reference["f_state[26]"], b["f_state[26]"])    # broken bonds
-    for c in "xyz":
-        assert np.abs(reference[c] - b[c]).max() < 1e-9 * 10, c
+    run(tmp_path, script, nranks)
+    # the same particles, each with the same resets (column 24) and broken bonds (26)
+    assert_same_end(reference, tmp_path, ["id", "f_state[24]", "f_state[26]"])
 
 
 @pytest.mark.skipif(not FULL, reason="make stability (TLSPH_STABILITY_FULL=1)")
 def test_restart_written_on_2_ranks_continues_on_3(tmp_path, reference):
-    stlgen.write_ascii(tmp_path / "plane.stl", stlgen.plane(half=30.0, n=2, z=-0.5))
-    first = scene().split(f"run {HALF}\nrun {HALF}")[0] + f"run {HALF}\nwrite_restart half.restart\n"
-    lmp(first, tmp_path, np_ranks=2)
+    run(tmp_path, scene(end="write_restart half.restart"), 2)
     lmp(RESTART, tmp_path, np_ranks=3)
-    b = final(tmp_path)
-    np.testing.assert_array_equal(reference["f_state[26]"], b["f_state[26]"])
-    for c in "xyz":
-        assert np.abs(reference[c] - b[c]).max() < 1e-9 * 10, c
+    assert_same_end(reference, tmp_path, ["f_state[26]"])
