@@ -486,8 +486,9 @@ void FixTLSPHDie::contact(int i)
       vrel = vs - vel;
     } else if (!(delta > 0.0))
       continue;    // a candidate of the surface load's longer search
-    const double kn = hertz_stiffness(Ec, R, delta);
-    const double f = hertz_force(Ec, R, delta, damping, m, vn);
+    // a face that partly duplicates a nearer one carries its share (find_contacts)
+    const double kn = c.weight * hertz_stiffness(Ec, R, delta);
+    const double f = c.weight * hertz_force(Ec, R, delta, damping, m, vn);
     if (!touching) {    // the nearest contact carries the friction
       vsurf = vrel + vel;
       if (spread) wfirst = wts;
@@ -500,7 +501,7 @@ void FixTLSPHDie::contact(int i)
       Fturn += f * turn;
     }
     kn_sum += kn;
-    estored += hertz_energy(Ec, R, delta);
+    estored += c.weight * hertz_energy(Ec, R, delta);
     if (tally) face_fn[c.face] += f;
     face_pen[c.face] = std::max(face_pen[c.face], delta);
     maxpen = std::max(maxpen, delta);

@@ -11,7 +11,15 @@
 namespace TLSPH {
 
 static constexpr double COS_CREASE = 0.7071067811865476;    // cos 45 deg: an edge of the die
-static constexpr double COS_SAME_FACE = 0.8660254037844387;    // cos 30 deg, see find_contacts
+// find_contacts: a face duplicates a nearer one's contact fully within 20 degrees of it
+// and not at all beyond 40; it lies behind that one's contact plane fully at an elevation
+// of 0 and not at all from half a degree up; duplicates share a contact in the ratio
+// exp(-d / (TIE x R)) of their distances
+static const double COS_SAME_FULL = std::cos(20.0 * M_PI / 180.0);
+static const double COS_SAME_NONE = std::cos(40.0 * M_PI / 180.0);
+static const double SIN_ELEVATION = std::sin(0.5 * M_PI / 180.0);
+static constexpr double TIE = 0.05;
+static constexpr int SWEEPS_MAX = 50;
 
 void DieSurface::place(Mesh m, double scale, const Vec3 &axis, double angle, const Vec3 &shift)
 {
@@ -253,10 +261,47 @@ void DieSurface::cover(const Vec3 &lo, const Vec3 &hi, const Vec3 &margin)
 
 /* ----------------------------------------------------------------------
    contacts of a particle at p (die frame) with search distance R: every face closer
-   than R, nearest first, except a face whose closest point is not in front of an
-   already accepted contact plane (the shared edge of a flat or convex pair of faces) or
-   whose normal is within 30 degrees of an accepted one (facets of one curved surface)
+   than R, nearest first, each with the share of its force that it does not duplicate.
+   Two tests tell a duplicate, each a degree between 0 and 1 that changes smoothly with
+   the position, so that a face's force fades in and out instead of being switched on
+   already overlapping:
+   - behind, P(b, c): c's closest point lies on or behind the contact plane of b (the
+     shared edge of a flat or convex pair of faces), told by its elevation seen from b's
+     closest point (at the bisector of a concave pair half the facet angle, however
+     close the particle is). A point on or behind that plane is no nearer than b's, so
+     the test orders the faces itself; where each is behind the other (the same closest
+     point) neither shadows the other, S(b, c) = P(b, c) (1 - P(c, b)), and a face in
+     the shadow of another casts none: v_c = prod_{b != c} (1 - v_b S(b, c)), solved by
+     sweeping to its fixed point (exact after as many sweeps as shadows chain).
+   - cone, K(b, c): the push directions are close (facets of one curved surface).
+   Faces that duplicate each other share one contact, in the ratio of their visibility
+   and of e_c = exp(-d_c / (TIE R)) (faded to 0 over the last TIE R of the search
+   distance):
+     weight_c = v_c e_c / (v_c e_c + sum_{b != c} max(K(b, c), S(b, c)) v_b e_b),
+   so that two or more facets that tie in distance (at the bisector of a concave pair, at
+   a vertex of a concave bowl, over the shared edge of a flat pair) carry one contact
+   between them, exchanged smoothly as the particle passes; a face further by a few TIE R
+   carries next to nothing, a face with no duplicate keeps v_c.
 ------------------------------------------------------------------------- */
+
+// 0 at t <= 0, 1 at t >= 1, C1 in between
+static double smooth_step(double t)
+{
+  t = std::clamp(t, 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+static double behind(const DieSurface::Contact &b, const DieSurface::Contact &c, double R)
+{
+  const Vec3 d = c.cp - b.cp;
+  const double len = d.norm();
+  return len > 1.0e-12 * R ? 1.0 - smooth_step(b.n.dot(d) / (len * SIN_ELEVATION)) : 1.0;
+}
+
+static double cone(const DieSurface::Contact &b, const DieSurface::Contact &c)
+{
+  return smooth_step((b.n.dot(c.n) - COS_SAME_NONE) / (COS_SAME_FULL - COS_SAME_NONE));
+}
 
 void DieSurface::find_contacts(const Vec3 &p, double R, std::vector<Contact> &cand,
                                std::vector<Contact> &accepted) const
@@ -271,6 +316,7 @@ void DieSurface::find_contacts(const Vec3 &p, double R, std::vector<Contact> &ca
     if (!(c.dist < R)) return;
     c.n = c.dist > 1.0e-12 * R ? Vec3(d / c.dist) : (t.b - t.a).cross(t.c - t.a).normalized();
     c.face = t.id;
+    c.weight = 1.0;
     cand.push_back(c);
   });
   std::sort(cand.begin(), cand.end(), [](const Contact &u, const Contact &v) {
@@ -279,17 +325,49 @@ void DieSurface::find_contacts(const Vec3 &p, double R, std::vector<Contact> &ca
   // the die's side is a property of the point, told at its closest point on the whole
   // mesh (a further face's closest point on an edge can lie behind that edge from a point
   // outside the die); a centre inside is pushed out the way it came in
+  // (there, as the centre crosses the surface, every other face's share has gone to 0
+  // or is the same closest point)
   if (sides_ && !cand.empty() && inside(cand[0].face, cand[0].lam, p - cand[0].cp)) {
-    cand[0].n = -cand[0].n;
-    cand[0].gap = -cand[0].dist;
+    Contact &c = accepted.emplace_back(cand[0]);
+    c.n = -c.n;
+    c.gap = -c.dist;
+    c.nf = smooth_ ? surface_normal(c.face, c.lam, c.n) : c.n;
+    return;
   }
   for (Contact &c : cand) c.nf = smooth_ ? surface_normal(c.face, c.lam, c.n) : c.n;
-  const double tol = 1.0e-9 * R;
-  for (const Contact &c : cand) {
-    bool keep = true;
-    for (const Contact &a : accepted)
-      if (a.n.dot(c.cp - a.cp) <= tol || a.n.dot(c.n) > COS_SAME_FACE) keep = false;
-    if (keep) accepted.push_back(c);
+  const int n = cand.size();
+  std::vector<double> &e = share_, &S = shadow_;
+  e.resize(n);
+  for (int k = 0; k < n; k++)    // a face entering the search range at R enters with share 0
+    e[k] = std::exp((cand[0].dist - cand[k].dist) / (TIE * R)) *
+        smooth_step((R - cand[k].dist) / (TIE * R));
+  S.assign(n * n, 0.0);
+  for (int j = 0; j < n; j++)
+    for (int k = 0; k < n; k++) {
+      if (j == k || e[j] == 0.0) continue;
+      const double pjk = behind(cand[j], cand[k], R);
+      if (pjk > 0.0) S[j * n + k] = pjk * (1.0 - behind(cand[k], cand[j], R));
+    }
+  for (int sweep = 0; sweep < SWEEPS_MAX; sweep++) {    // v, kept in weight
+    double change = 0.0;
+    for (int k = 0; k < n; k++) {
+      double v = 1.0;
+      for (int j = 0; j < n; j++)
+        if (S[j * n + k] > 0.0) v *= 1.0 - cand[j].weight * S[j * n + k];
+      change = std::max(change, std::abs(v - cand[k].weight));
+      cand[k].weight = v;
+    }
+    if (change <= 1.0e-14) break;
+  }
+  for (int k = 0; k < n; k++) {
+    const double own = cand[k].weight * e[k];
+    if (own == 0.0) continue;
+    double sum = own;
+    for (int j = 0; j < n; j++)
+      if (j != k && cand[j].weight > 0.0)
+        sum += std::max(cone(cand[j], cand[k]), S[j * n + k]) * cand[j].weight * e[j];
+    accepted.push_back(cand[k]);
+    accepted.back().weight = own / sum;
   }
 }
 

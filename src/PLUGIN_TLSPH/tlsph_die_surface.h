@@ -23,6 +23,7 @@ class DieSurface {
     int face;
     double lam[3];      // cp's barycentric coordinates on the face
     Vec3 nf;            // surface_normal(): smoothed normal at cp, on a crease n
+    double weight;      // share of the face's force (find_contacts: 0 < weight <= 1)
   };
 
   // take the mesh and place it: scaled about the origin, rotated by angle (degrees) about
@@ -45,8 +46,8 @@ class DieSurface {
   std::size_t indexed() const { return index_.triangles().size(); }
 
   // contacts of a centre at p (die frame) within the search distance R: every face
-  // closer than R, nearest first, without the faces that duplicate an accepted one (see
-  // the .cpp); cand gets all faces within R
+  // closer than R, nearest first, each weighted by how little it duplicates the nearer
+  // ones (see the .cpp), those of weight zero left out; cand gets all faces within R
   void find_contacts(const Vec3 &p, double R, std::vector<Contact> &cand,
                      std::vector<Contact> &accepted) const;
   // d nf / d p of a contact that find_contacts returned (surface load only): how its
@@ -72,6 +73,7 @@ class DieSurface {
   std::vector<Vec3> vertex_side_;                 // and per vertex
   TriangleIndex index_;                            // this rank's triangles
   Vec3 index_lo_ = Vec3::Constant(1.0e300), index_hi_ = Vec3::Constant(-1.0e300);
+  mutable std::vector<double> share_, shadow_;    // find_contacts' scratch
 
   void smooth_normals(const std::vector<std::vector<int>> &,
                       const std::vector<std::array<int, 3>> &);

@@ -1,12 +1,15 @@
 // GoogleTest for TLSPH::DieSurface: the side of a point (inside or outside an oriented
 // die) against the exact answer for a closed cube and an open plane, the push direction
-// of a crossed centre, the count of facets wound against their neighbours, and the
-// turning of the surface load's normal against central differences.
+// of a crossed centre, the count of facets wound against their neighbours, the
+// turning of the surface load's normal against central differences, and a contact
+// selection that changes continuously as a particle moves over a faceted concave corner.
 #include "tlsph_die_surface.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 using TLSPH::DieSurface;
@@ -61,6 +64,43 @@ Mesh half_cylinder(int segments)
   return m;
 }
 
+// a concave corner along y (|y| <= 3): the wall x = 0 (z 1 .. 3) and the floor z = 0
+// (x 1 .. 3) joined by a fillet of radius 1 about (1, 0, 1) in segments facets
+Mesh fillet_corner(int segments)
+{
+  Mesh m;
+  std::vector<std::pair<double, double>> xz = {{0.0, 3.0}};
+  for (int i = 0; i <= segments; i++) {
+    const double a = M_PI * (1.0 + 0.5 * i / segments);
+    xz.emplace_back(1.0 + std::cos(a), 1.0 + std::sin(a));
+  }
+  xz.emplace_back(3.0, 0.0);
+  for (const auto &[x, z] : xz) {
+    m.vertices.emplace_back(x, -3.0, z);
+    m.vertices.emplace_back(x, 3.0, z);
+  }
+  for (int i = 0; i + 1 < (int) xz.size(); i++) {
+    const int p = 2 * i, t = 2 * i + 1, q = 2 * i + 2, r = 2 * i + 3;
+    m.faces.push_back({p, r, t});
+    m.faces.push_back({p, q, r});
+  }
+  return m;
+}
+
+// a shallow concave bowl: a fan of segments facets about the apex (0, 0, 0), each rising
+// at slope degrees to the rim at radius 1
+Mesh bowl(int segments, double slope)
+{
+  Mesh m;
+  m.vertices.emplace_back(0.0, 0.0, 0.0);
+  for (int i = 0; i < segments; i++) {
+    const double a = 2.0 * M_PI * i / segments;
+    m.vertices.emplace_back(std::cos(a), std::sin(a), std::tan(slope * M_PI / 180.0));
+  }
+  for (int i = 0; i < segments; i++) m.faces.push_back({0, 1 + i, 1 + (i + 1) % segments});
+  return m;
+}
+
 DieSurface placed(Mesh m, bool sides, bool smooth = false)
 {
   DieSurface s;
@@ -105,10 +145,17 @@ TEST(DieSurface, UnorientedDieIsTwoSided)
 {
   const DieSurface s = placed(cube(), false);
   std::vector<DieSurface::Contact> cand, acc;
+  // over the top face's diagonal: its two facets share the one contact
   s.find_contacts(Vec3(0.5, 0.5, 0.9), 0.3, cand, acc);
+  ASSERT_EQ(acc.size(), 2u);
+  for (const auto &c : acc) {
+    EXPECT_NEAR(c.weight, 0.5, 1e-12);
+    EXPECT_GT(c.gap, 0.0);
+    EXPECT_NEAR(c.n[2], -1.0, 1e-12);    // towards the centre: the wrong way out
+  }
+  s.find_contacts(Vec3(0.3, 0.6, 0.9), 0.3, cand, acc);    // over one facet
   ASSERT_EQ(acc.size(), 1u);
-  EXPECT_GT(acc[0].gap, 0.0);
-  EXPECT_NEAR(acc[0].n[2], -1.0, 1e-12);    // towards the centre: the wrong way out
+  EXPECT_EQ(acc[0].weight, 1.0);
 }
 
 // an open die has an inside behind its faces, not beyond its boundary; the inner edges
@@ -189,4 +236,90 @@ TEST(DieSurface, NormalGradientMatchesCentralDifferences)
     creases++;
   }
   EXPECT_GT(creases, 200);
+}
+
+/* the push sum_c w_c (R - gap_c)^(3/2) n_c of the selected contacts along straight paths
+   through a faceted concave corner (facets 30, 15, 7.5 and 3.75 degrees apart, where the
+   selection's cone and plane tests act and facets tie in distance at the bisectors) is
+   continuous. Each step is halved while one half carries most of the step's change: a
+   continuous change spreads over both halves and stops that within a level or two, a
+   jump stays in one half, and one still above 1e-8 over 1e-14 is a jump. A selection by
+   hard tests (one face per 30 degree cone, none behind an accepted plane) gives 22749,
+   33, 317 and 371 jumps on these paths. Steps within 0.03 of the surface are not checked:
+   the two-sided die's push turns over there as the path passes through it. */
+TEST(DieSurface, ContactSelectionIsContinuous)
+{
+  std::vector<DieSurface::Contact> cand, acc;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const auto &[segments, R] :
+       {std::pair{3, 0.5}, std::pair{6, 0.5}, std::pair{12, 0.8}, std::pair{24, 0.5}}) {
+    const DieSurface s = placed(fillet_corner(segments), false);
+    auto push = [&](const Vec3 &p) {
+      s.find_contacts(p, R, cand, acc);
+      Vec3 g = Vec3::Zero();
+      for (const auto &c : acc) g += c.weight * std::pow(std::max(R - c.gap, 0.0), 1.5) * c.n;
+      return g;
+    };
+    int jumps = 0, partial = 0;
+    std::function<void(const Vec3 &, const Vec3 &, const Vec3 &, const Vec3 &)> check =
+        [&](const Vec3 &p, const Vec3 &q, const Vec3 &gp, const Vec3 &gq) {
+          const double change = (gq - gp).norm();
+          if (change < 1e-8) return;
+          for (const Vec3 &x : {p, q}) {
+            s.find_contacts(x, R, cand, acc);
+            if (!acc.empty() && acc[0].dist < 0.03) return;
+          }
+          if ((q - p).norm() < 1e-14) {
+            if (jumps++ < 5)
+              ADD_FAILURE() << segments << " facets: jump " << change << " at " << p.transpose();
+            return;
+          }
+          const Vec3 m = 0.5 * (p + q), gm = push(m);
+          if ((gm - gp).norm() > 0.6 * change) check(p, m, gp, gm);
+          if ((gq - gm).norm() > 0.6 * change) check(m, q, gm, gq);
+        };
+    const double h = 1e-4;
+    for (int path = 0; path < 30; path++) {
+      // from 0.05 .. 0.3 off the fillet, 0.6 long in a random direction (mostly in xz)
+      const double a = M_PI * (1.0 + 0.5 * u(rng)), r = 1.0 - 0.05 - 0.25 * u(rng);
+      const Vec3 p0(1.0 + r * std::cos(a), 0.3 * u(rng), 1.0 + r * std::sin(a));
+      const double b = 2.0 * M_PI * u(rng);
+      const Vec3 dir = Vec3(std::cos(b), 0.2 * (u(rng) - 0.5), std::sin(b)).normalized();
+      Vec3 p = p0, gp = push(p);
+      for (int k = 0; k < (int) (0.6 / h); k++) {
+        const Vec3 q = p + h * dir, gq = push(q);
+        for (const auto &c : acc) partial += c.weight < 1.0;
+        check(p, q, gp, gq);
+        p = q;
+        gp = gq;
+      }
+    }
+    EXPECT_EQ(jumps, 0) << segments << " facets";
+    EXPECT_GT(partial, 1000) << segments << " facets";    // the paths do cross the faded tests
+  }
+}
+
+// above the apex of a concave bowl its six facets tie in distance: they carry one contact
+// between them, a sixth each, pushing straight up; off the axis the shares move smoothly
+// to the nearer facets and still make one contact (within 3 %, while the plane test fades)
+TEST(DieSurface, TiedFacetsShareOneContact)
+{
+  const DieSurface s = placed(bowl(6, 8.0), false);
+  std::vector<DieSurface::Contact> cand, acc;
+  s.find_contacts(Vec3(0.0, 0.0, 0.2), 0.3, cand, acc);
+  ASSERT_EQ(acc.size(), 6u);
+  Vec3 push = Vec3::Zero();
+  for (const auto &c : acc) {
+    EXPECT_NEAR(c.weight, 1.0 / 6.0, 1e-12);
+    push += c.weight * c.n;
+  }
+  EXPECT_NEAR(push[2], acc[0].n[2], 1e-12);
+  EXPECT_NEAR(std::hypot(push[0], push[1]), 0.0, 1e-12);
+  for (double x = 0.001; x < 0.035; x += 0.001) {    // beyond, facets 20-40 degrees off join
+    s.find_contacts(Vec3(x, 0.3 * x, 0.2), 0.3, cand, acc);
+    double sum = 0.0;
+    for (const auto &c : acc) sum += c.weight;
+    EXPECT_NEAR(sum, 1.0, 0.03) << x;
+  }
 }
