@@ -503,7 +503,7 @@ class Pipe(Scene):
         try:
             # 40 frames over the whole stroke: the stop is checked every 2.5 % of it
             run_case.run(case, res, host, self.RANKS, rundir, stop=self.PCT, nframes=40,
-                         quiet=True)
+                         quiet=True, method="paper")    # the study as documented
             failed = None
         except SystemExit as exc:
             failed = str(exc)[:200]

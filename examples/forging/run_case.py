@@ -39,7 +39,13 @@ def load_case(name):
     return mod
 
 
-def lammps_command(case, l0, out, host, nranks, stop, nframes, method="paper", over=None):
+def default_method(case):
+    """surface, or the case's DEFAULT_METHOD where surface does not yet meet its bounds"""
+    return getattr(case, "DEFAULT_METHOD", "surface")
+
+
+def lammps_command(case, l0, out, host, nranks, stop, nframes, method=None, over=None):
+    method = method or default_method(case)
     cmd = [str(ROOT / "tools" / "lmp"), "--host", host, "-np", str(nranks),
            "-in", str(HERE / case.NAME / f"in.{case.NAME}"), "-log", str(out / "log.lammps"),
            "-var", "out", str(out), "-var", "fdir", str(HERE), "-var", "stop", str(stop),
@@ -50,8 +56,9 @@ def lammps_command(case, l0, out, host, nranks, stop, nframes, method="paper", o
     return cmd
 
 
-def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, method="paper",
+def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, method=None,
         over=None):
+    method = method or default_method(case)
     l0 = case.RES[res]
     out.mkdir(parents=True, exist_ok=True)
     for old in list(out.glob("*.vtp")) + list(out.glob("*.dump")) + [out / "force_stroke.csv"]:
@@ -300,8 +307,9 @@ def main(argv=None):
     ap.add_argument("--nframes", type=int, default=20, help="dump frames over the whole stroke")
     ap.add_argument("--post-only", action="store_true", help="only redo plot and summary")
     ap.add_argument("--quiet", action="store_true")
-    ap.add_argument("--method", default="paper", choices=["paper", "lowdiss", "consistent", "surface"],
-                    help="method settings (examples/forging/method.lmp)")
+    ap.add_argument("--method", choices=["paper", "lowdiss", "consistent", "surface"],
+                    help="method settings (examples/forging/method.lmp); default surface, "
+                         "paper for the crank")
     ap.add_argument("--var", action="append", default=[], metavar="NAME=VALUE",
                     help="set an input variable of the case (e.g. up_paper=0.3), repeatable")
     ap.add_argument("--write-doc", action="store_true",
@@ -309,7 +317,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if a.write_doc:
         import write_doc
-        write_doc.main()
+        write_doc.main([])
         return
     if not a.case:
         ap.error("CASE required")

@@ -43,8 +43,8 @@ def quiet(s):
 def table(runs, res):
     rows = ["| case | l0 (mm) | particles | steps | stroke done | peak force (kN) | resets | "
             "die fill | flash | max plastic strain | max abs(det F - 1) | press motion (uniform accelerations) | "
-            "max KE/IE from 5 % after contact | self-contact events | wall time (s), ranks, host |",
-            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|"]
+            "max KE/IE from 5 % after contact | self-contact events | wall time (s), ranks, host | method |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---|"]
     stab = ["| case | NaN/Inf | particles lost (start -> end) | det F <= 0 at end | min det F at end | "
             "max die overlap / l0 (step max over run) | max particle speed (bound) | "
             "die work W (J) | billet E: KE+elastic+plastic+viscous+hourglass (J) | "
@@ -55,7 +55,7 @@ def table(runs, res):
     for c in CASES:
         f = runs / f"{c}-{res}" / "summary.json"
         if not f.exists():
-            rows.append(f"| {c} | not run | | | | | | | | | | | | |")
+            rows.append(f"| {c} | not run | | | | | | | | | | | | | |")
             continue
         s = json.loads(f.read_text())
         fold = "" if s.get("fold_events") is None else str(s["fold_events"])
@@ -67,7 +67,7 @@ def table(runs, res):
             f"{motion(s)} | "
             f"{100 * s.get('ke_ie_max_after_contact', s['ke_ie_max_after_5pct']):.2f} % "
             f"(at {s.get('ke_ie_max_after_contact_at_mm', float('nan')):.2f} mm){quiet(s)} | {fold} | "
-            f"{s['wall_time_s']:.0f}, {s['mpi_ranks']}, {s['host']} |")
+            f"{s['wall_time_s']:.0f}, {s['mpi_ranks']}, {s['host']} | {s.get('method', 'paper')} |")
         st = s.get("stability")
         if st:
             fmt = lambda v, f: "n/a" if v is None else format(v, f)

@@ -55,6 +55,10 @@ import numpy as np
 import forging as fg
 
 NAME = "crank"
+# With surface loads the crank completes (cut_factor 3.5) but its fastest particle, on the
+# lower die in the second half of the stroke, exceeds the stability bound (105 m/s against
+# 60; doc/credibility.md): until that is understood it runs with the paper's settings
+DEFAULT_METHOD = "paper"
 TITLE = "Crankshaft throw (preform die)"
 MATERIAL = fg.STEEL_20C
 PARAMS = fg.TABLE4["crank"]
