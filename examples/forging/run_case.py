@@ -44,8 +44,7 @@ def default_method(case):
     return getattr(case, "DEFAULT_METHOD", "surface")
 
 
-def lammps_command(case, l0, out, host, nranks, stop, nframes, method=None, over=None):
-    method = method or default_method(case)
+def lammps_command(case, l0, out, host, nranks, stop, nframes, method, over=None):
     cmd = [str(ROOT / "tools" / "lmp"), "--host", host, "-np", str(nranks),
            "-in", str(HERE / case.NAME / f"in.{case.NAME}"), "-log", str(out / "log.lammps"),
            "-var", "out", str(out), "-var", "fdir", str(HERE), "-var", "stop", str(stop),

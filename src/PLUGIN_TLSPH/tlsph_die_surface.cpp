@@ -11,10 +11,10 @@
 namespace TLSPH {
 
 static constexpr double COS_CREASE = 0.7071067811865476;    // cos 45 deg: an edge of the die
-// find_contacts: a face duplicates a nearer one's contact fully within 20 degrees of it
-// and not at all beyond 40; it lies behind that one's contact plane fully at an elevation
-// of 0 and not at all from half a degree up; duplicates share a contact in the ratio
-// exp(-d / (TIE x R)) of their distances
+// find_contacts: two faces' pushes are one curved surface's fully within 20 degrees of
+// each other and not at all beyond 40; a face lies behind another's contact plane fully
+// at an elevation of 0 and not at all from half a degree up; duplicates share a contact
+// in the ratio exp(-d / (TIE x R)) of their distances
 static const double COS_SAME_FULL = std::cos(20.0 * M_PI / 180.0);
 static const double COS_SAME_NONE = std::cos(40.0 * M_PI / 180.0);
 static const double SIN_ELEVATION = std::sin(0.5 * M_PI / 180.0);

@@ -46,8 +46,9 @@ class DieSurface {
   std::size_t indexed() const { return index_.triangles().size(); }
 
   // contacts of a centre at p (die frame) within the search distance R: every face
-  // closer than R, nearest first, each weighted by how little it duplicates the nearer
-  // ones (see the .cpp), those of weight zero left out; cand gets all faces within R
+  // closer than R, nearest first, each weighted by how little it duplicates the other
+  // faces' contacts (see the .cpp), those of weight zero left out; cand gets all faces
+  // within R
   void find_contacts(const Vec3 &p, double R, std::vector<Contact> &cand,
                      std::vector<Contact> &accepted) const;
   // d nf / d p of a contact that find_contacts returned (surface load only): how its
