@@ -18,7 +18,7 @@
 using namespace LAMMPS_NS;
 
 ComputeTLSPHAtom::ComputeTLSPHAtom(LAMMPS *lmp, int narg, char **arg, int ncols,
-                                   std::initializer_list<const char *> keywords) :
+                                   const std::vector<const char *> &keywords) :
     Compute(lmp, narg, arg), pair(nullptr), state(nullptr), nmax(0), out(nullptr),
     outvec(nullptr)
 {
@@ -32,6 +32,7 @@ ComputeTLSPHAtom::ComputeTLSPHAtom(LAMMPS *lmp, int narg, char **arg, int ncols,
     if (!ok)
       error->all(FLERR, "Compute {} keyword '{}' unknown; expected {}", style, arg[iarg],
                  list.empty() ? "no keywords" : list);
+    if (has(arg[iarg])) error->all(FLERR, "Compute {}: '{}' is given twice", style, arg[iarg]);
     given.emplace_back(arg[iarg]);
   }
   peratom_flag = 1;

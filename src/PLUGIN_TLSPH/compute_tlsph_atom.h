@@ -10,7 +10,6 @@
 #include "compute.h"
 #include "tlsph_tensor.h"
 
-#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -18,9 +17,9 @@ namespace LAMMPS_NS {
 
 class ComputeTLSPHAtom : public Compute {
  public:
-  // keywords: the words this compute accepts after its style name (each may appear once)
+  // keywords: the words this compute accepts after its style name (each at most once)
   ComputeTLSPHAtom(class LAMMPS *, int, char **, int ncols,
-                   std::initializer_list<const char *> keywords = {});
+                   const std::vector<const char *> &keywords = {});
   ~ComputeTLSPHAtom() override;
   void init() override;
   void compute_peratom() override;

@@ -25,6 +25,19 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 static constexpr int RESTART_VERSION = 10;    // layout of the global and per-atom records
+
+// every state column has exactly one name, the names in column order (a new column
+// without a name does not compile)
+static constexpr bool names_cover_columns()
+{
+  int next = 0;
+  for (const FixTLSPHState::Named &n : FixTLSPHState::NAMED) {
+    if (n.first != next || n.width < 1) return false;
+    next += n.width;
+  }
+  return next == FixTLSPHState::NSTATE;
+}
+static_assert(names_cover_columns(), "FixTLSPHState::NAMED must name every column once, in order");
 static constexpr int NGLOBAL = 8;            // global record: count, version, capacity, built,
                                              // work (plastic, viscous, hourglass, fracture)
 static constexpr int NWORK = NGLOBAL - 4;

@@ -37,6 +37,21 @@ class FixTLSPHState : public Fix {
                       // F_total^T unless fix tlsph/die surface yes limits its aspect (6)
     NSTATE = 37
   };
+  // the columns by name (compute tlsph/history): a sub-model's history is appended here
+  // with a name, so that its column numbers and the documented ones never move
+  struct Named {
+    const char *name;
+    int first, width;
+  };
+  static constexpr Named NAMED[] = {
+      {"x0", X0, 3},          {"vol0", VOL0, 1},
+      {"volinit", VOLINIT, 1}, {"sdev", SDEV, 6},
+      {"plastic_strain", EPSP, 1}, {"plastic_strain_rate", EPSP_RATE, 1},
+      {"partners", NPARTNER, 1}, {"ftot", FTOT, 9},
+      {"resets", NRESET, 1},   {"temperature", TEMP, 1},
+      {"broken_bonds", NBROKEN, 1}, {"hourglass_force", HGPREV, 3},
+      {"phi0", PHI0, 1},       {"consistency", CROWD, 1},
+      {"cell", SHAPE, 6}};
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {
     B_WL = 0,    // partner volume times kernel value over the reference length, V_j W(|X_ij|) / |X_ij|

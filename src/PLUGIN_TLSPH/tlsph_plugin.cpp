@@ -9,6 +9,7 @@
 #include "tlsph_compat.h"
 
 #include "compute_tlsph_damage.h"
+#include "compute_tlsph_history.h"
 #include "compute_tlsph_defgrad.h"
 #include "compute_tlsph_density.h"
 #include "compute_tlsph_ellipsoid.h"
@@ -131,6 +132,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
       &create_compute<ComputeTLSPHHgerror>);
   add(reg, lmp, handle, "compute", "tlsph/damage", "TLSPH fraction of broken bonds",
       &create_compute<ComputeTLSPHDamage>);
+  add(reg, lmp, handle, "compute", "tlsph/history", "TLSPH per-particle history by name",
+      &create_compute<ComputeTLSPHHistory>);
   add(reg, lmp, handle, "compute", "tlsph/energy", "TLSPH energy balance terms",
       &create_compute<ComputeTLSPHEnergy>);
   add_pair(reg, lmp, handle, "tlsph", "Total-Lagrangian SPH solid (Manson 2019)",
