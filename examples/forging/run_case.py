@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Run one forging case end to end: dies -> LAMMPS -> force-stroke CSV, plot, summary.
 
-  run_case.py CASE [--res quick|paper|test] [--method paper|lowdiss|consistent|surface] [--host pypi|debian]
+  run_case.py CASE [--res quick|paper|test] [--method paper|switch|lowdiss|consistent|surface] [--host pypi|debian]
               [-np N] [--out DIR]
               [--stop PCT] [--nframes N] [--post-only]
   run_case.py --write-doc        # regenerate the numbers table of doc/forging.md
@@ -306,9 +306,9 @@ def main(argv=None):
     ap.add_argument("--nframes", type=int, default=20, help="dump frames over the whole stroke")
     ap.add_argument("--post-only", action="store_true", help="only redo plot and summary")
     ap.add_argument("--quiet", action="store_true")
-    ap.add_argument("--method", choices=["paper", "lowdiss", "consistent", "surface"],
+    ap.add_argument("--method", choices=["paper", "switch", "lowdiss", "consistent", "surface"],
                     help="method settings (examples/forging/method.lmp); default surface, "
-                         "paper for the crank")
+                         "switch for the crank")
     ap.add_argument("--var", action="append", default=[], metavar="NAME=VALUE",
                     help="set an input variable of the case (e.g. up_paper=0.3), repeatable")
     ap.add_argument("--write-doc", action="store_true",

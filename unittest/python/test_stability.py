@@ -27,7 +27,12 @@ its 21 resets, the four-arm and the yoke with flash to full closure, the crank);
 numbers are the `stability` part of build/forging/CASE-quick/summary.json (doc/forging.md),
 held to the same bounds: no NaN, no lost particle, det F > 0, die overlap below 0.2 l0,
 particle speed below 5 x the press speed, and the energy balance (dies' work = billet
-energy + contact energy) within 2 %. CI runs their first 4 % (test_forging.py). Every
+energy + contact energy) within 2 %; and to the credibility bounds of doc/credibility.md:
+the particles' volumes consistent with the space they fill (drift-free crowding ratio of
+the complete-kernel particles: median within 2 % of 1, 95th percentile of its deviation
+within 5 %; total particle volume within 1 % of the initial one) and the numerical
+dissipation (viscous + hourglass work) below 5 % of the dies' work. CI runs their first
+4-8 % (test_forging.py). Every
 non-forging run writes its numbers to build/stability/summary.json (one entry per case
 and rank count; the file is merged).
 """
@@ -254,7 +259,7 @@ def test_hard_case(tmp_path, name, np_ranks):
 
 
 FORGING = ["pipe", "yoke", "fourarm", "crank"]
-MIN_STROKE_PCT = {"pipe": 60.0, "yoke": 99.0, "fourarm": 99.0, "crank": 99.0}
+MIN_STROKE_PCT = {"pipe": 99.0, "yoke": 99.0, "fourarm": 99.0, "crank": 99.0}
 
 
 @pytest.mark.skipif(not FULL, reason="whole forging strokes run only in make stability")
@@ -274,6 +279,11 @@ def test_forging_full_stroke(name):
     assert st["speed_ok"], st
     assert abs(st["energy_balance_rel_error"]) < 0.02, st
     assert abs(st["energy_balance_worst_row"]) < 0.02, st    # over the whole stroke
+    vc = s["volume_consistency"]
+    assert vc["interior_particles"] > 1000, vc
+    assert abs(vc["crowding_median"] - 1) < 0.02 and vc["crowding_p95_abs_dev"] < 0.05, vc
+    assert abs(vc["volume_over_initial"] - 1) < 0.01, vc
+    assert s["dissipation_share"] < 0.05, s["dissipation_share"]
 
 
 def test_fracture_work_continues_across_restart(tmp_path):

@@ -55,10 +55,11 @@ import numpy as np
 import forging as fg
 
 NAME = "crank"
-# With surface loads the crank completes (cut_factor 3.5) but its fastest particle, on the
-# lower die in the second half of the stroke, exceeds the stability bound (105 m/s against
-# 60; doc/credibility.md): until that is understood it runs with the paper's settings
-DEFAULT_METHOD = "paper"
+# With surface loads the crank completes (cut_factor 3.5) but particles sliding over the
+# rough facets of its dies exceed the stability bound (105 m/s against 60;
+# doc/credibility.md): it runs with the paper's settings and the viscosity switch, which
+# keep it within the bound and its dissipation below 5 % of the press work
+DEFAULT_METHOD = "switch"
 TITLE = "Crankshaft throw (preform die)"
 MATERIAL = fg.STEEL_20C
 PARAMS = fg.TABLE4["crank"]
