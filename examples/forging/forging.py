@@ -207,6 +207,57 @@ def volume_consistency(frame, l0, skr):
     return out
 
 
+# ----------------------------------------------------------------------------- fill
+def wendland(r, h):
+    """Wendland C2 kernel in 3d with support radius h (pair tlsph's default kernel)."""
+    q = r / h
+    return np.where(q < 1.0, 21.0 / (2.0 * np.pi * h ** 3) * (1 - q) ** 4 * (1 + 4 * q), 0.0)
+
+
+def volume_fraction(pos, vol, h, lo, hi, voxel):
+    """The SPH volume fraction phi = sum_j V_j W(|x - x_j|, h) at the centres of the voxels
+    of the box lo..hi: 1 inside the material, 1/2 at a flat free surface (half a particle
+    spacing beyond the last layer), 0 outside. Returns phi and the voxel centres, both on
+    the (nx, ny, nz) grid."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    n = np.maximum(np.ceil((hi - lo) / voxel).astype(int), 1)
+    phi = np.zeros(int(np.prod(n)))
+    base = np.floor((pos - lo) / voxel).astype(int)
+    k = int(np.ceil(h / voxel))
+    for off in np.stack(np.meshgrid(*[np.arange(-k, k + 1)] * 3, indexing="ij"), -1).reshape(-1, 3):
+        idx = base + off
+        ok = np.all((idx >= 0) & (idx < n), axis=1)
+        w = wendland(np.linalg.norm(lo + (idx[ok] + 0.5) * voxel - pos[ok], axis=1), h)
+        phi += np.bincount(np.ravel_multi_index(idx[ok].T, n), weights=vol[ok] * w,
+                           minlength=phi.size)
+    axes = [lo[d] + (np.arange(n[d]) + 0.5) * voxel for d in range(3)]
+    return phi.reshape(n), np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+
+
+def volumetric_fill(pos, vol, h, cavity, voxel):
+    """Fill of a closed cavity: the share of its volume where the billet's SPH volume
+    fraction is at least 1/2. cavity = (inside, lo, hi): inside(centres) takes the voxel
+    centres on their (nx, ny, nz, 3) grid and says which lie in the cavity; lo, hi bound it.
+    Returns the fill and the cavity's and the filled part's volumes (voxel resolution)."""
+    inside, lo, hi = cavity
+    phi, centres = volume_fraction(pos, vol, h, lo, hi, voxel)
+    cav = inside(centres)
+    filled = cav & (phi >= 0.5)
+    return dict(volumetric_fill=round(float(filled.sum() / max(cav.sum(), 1)), 4),
+                cavity_mm3=round(float(cav.sum() * voxel ** 3), 1),
+                cavity_filled_mm3=round(float(filled.sum() * voxel ** 3), 1))
+
+
+def plate_cavity(half_thickness, bounds, gap):
+    """The closed impression of a plate part's dies (the dies shut to the flash gap):
+    |z| <= t(x, y) + gap / 2 where the part has t(x, y) > 0, within bounds (x0, y0, z0,
+    x1, y1, z1); for volumetric_fill."""
+    def inside(c):
+        t = np.vectorize(half_thickness)(c[:, :, 0, 0], c[:, :, 0, 1])[:, :, None]
+        return (t > 0.0) & (np.abs(c[..., 2]) <= t + 0.5 * gap)
+    return inside, np.asarray(bounds[:3], float), np.asarray(bounds[3:], float)
+
+
 # ----------------------------------------------------------------------------- readers
 def read_dump_frames(path):
     """All snapshots of a LAMMPS text dump: list of (step, dict column -> array)."""

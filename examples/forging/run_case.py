@@ -277,6 +277,9 @@ def postprocess(case, out, res):
                       if k in case.vars_for(l0)},
         volume_consistency=(fg.volume_consistency(last, l0, case.PARAMS["skr"])
                             if "density_ratio" in last else None),
+        # the closed impression's share that the billet fills (SPH volume fraction >= 1/2)
+        fill=(fg.volumetric_fill(pos, l0 ** 3 * last["detF"], case.PARAMS["skr"] * l0,
+                                 case.impression(), 0.25 * l0) if hasattr(case, "impression") else None),
         shape=(case.shape_check(last, l0, done.get("stroke", float(d["stroke_mm"][-1])))
                if hasattr(case, "shape_check") else None),
         dissipation_share=(round(float((d["viscous_J"][-1] + d["hourglass_J"][-1])

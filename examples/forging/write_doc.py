@@ -40,11 +40,17 @@ def quiet(s):
     return f"; {100 * q:.2f} % without blow-up rows"
 
 
+def vfill(s):
+    """The volumetric fill of the closed impression and its volume, where the case has one."""
+    f = s.get("fill")
+    return "" if not f else f"{f['volumetric_fill']:.3f} of {f['cavity_mm3']:.0f} mm^3"
+
+
 def table(runs, res):
     rows = ["| case | l0 (mm) | particles | steps | stroke done | peak force (kN) | resets | "
-            "die fill | flash | max plastic strain | max abs(det F - 1) | press motion (uniform accelerations) | "
+            "die fill | volumetric fill | flash | max plastic strain | max abs(det F - 1) | press motion (uniform accelerations) | "
             "max KE/IE from 5 % after contact | self-contact events | wall time (s), ranks, host | method |",
-            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---|"]
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---|"]
     stab = ["| case | NaN/Inf | particles lost (start -> end) | det F <= 0 at end | min det F at end | "
             "max die overlap / l0 (step max over run) | max particle speed (bound) | "
             "die work W (J) | billet E: KE+elastic+plastic+viscous+hourglass (J) | "
@@ -55,14 +61,14 @@ def table(runs, res):
     for c in CASES:
         f = runs / f"{c}-{res}" / "summary.json"
         if not f.exists():
-            rows.append(f"| {c} | not run | | | | | | | | | | | | | |")
+            rows.append(f"| {c} | not run | | | | | | | | | | | | | | |")
             continue
         s = json.loads(f.read_text())
         fold = "" if s.get("fold_events") is None else str(s["fold_events"])
         rows.append(
             f"| {s['title']} | {s['l0_mm']} | {s['particles']} | {s['steps']} | "
             f"{s['stroke_pct']:.0f} % ({s['stroke_mm']:.2f} mm) | {s['peak_force_kN']:.1f} | "
-            f"{s['resets']} | {s['die_fill_fraction']:.3f} | {s['flash_fraction']:.3f} | "
+            f"{s['resets']} | {s['die_fill_fraction']:.3f} | {vfill(s)} | {s['flash_fraction']:.3f} | "
             f"{s['max_plastic_strain']:.2f} | {s['max_abs_detF_minus_1']:.3f} | "
             f"{motion(s)} | "
             f"{100 * s.get('ke_ie_max_after_contact', s['ke_ie_max_after_5pct']):.2f} % "
