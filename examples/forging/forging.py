@@ -258,6 +258,25 @@ def plate_cavity(half_thickness, bounds, gap):
     return inside, np.asarray(bounds[:3], float), np.asarray(bounds[3:], float)
 
 
+def solid_cavity(solid):
+    """A closed cavity given as a manifold3d solid, for volumetric_fill: each layer of
+    voxel centres is tested against the solid's cross-section at its height (a point is
+    inside where it lies in an odd number of the section's contours)."""
+    from matplotlib.path import Path as MPath
+
+    def inside(c):
+        out = np.zeros(c.shape[:3], bool)
+        xy = c[:, :, 0, :2].reshape(-1, 2)
+        for k in range(c.shape[2]):
+            odd = np.zeros(len(xy), bool)
+            for poly in solid.slice(float(c[0, 0, k, 2])).to_polygons():
+                odd ^= MPath(np.asarray(poly)).contains_points(xy)
+            out[:, :, k] = odd.reshape(c.shape[:2])
+        return out
+    lo, hi = solid.bounding_box()[:3], solid.bounding_box()[3:]
+    return inside, np.asarray(lo, float), np.asarray(hi, float)
+
+
 # ----------------------------------------------------------------------------- readers
 def read_dump_frames(path):
     """All snapshots of a LAMMPS text dump: list of (step, dict column -> array)."""

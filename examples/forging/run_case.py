@@ -279,7 +279,7 @@ def postprocess(case, out, res):
                             if "density_ratio" in last else None),
         # the closed impression's share that the billet fills (SPH volume fraction >= 1/2)
         fill=(fg.volumetric_fill(pos, l0 ** 3 * last["detF"], case.PARAMS["skr"] * l0,
-                                 case.impression(), 0.25 * l0) if hasattr(case, "impression") else None),
+                                 case.impression(l0), 0.25 * l0) if hasattr(case, "impression") else None),
         shape=(case.shape_check(last, l0, done.get("stroke", float(d["stroke_mm"][-1])))
                if hasattr(case, "shape_check") else None),
         dissipation_share=(round(float((d["viscous_J"][-1] + d["hourglass_J"][-1])

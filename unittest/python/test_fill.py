@@ -51,3 +51,16 @@ def test_plate_impression_volume_and_fill():
     thin = pos[np.abs(pos[:, 2]) < 1.5]          # 3 of its 5 layers: 60 % of the volume
     r3 = fg.volumetric_fill(thin, np.ones(len(thin)), H, cavity, 0.25)
     assert abs(r3["volumetric_fill"] / r["volumetric_fill"] - 0.6) < 0.05, (r, r3)
+
+
+def test_solid_cavity_is_the_same_cavity():
+    # a cavity given as a manifold3d solid, tested layer by layer against its sections: a
+    # cube reads as the box above, a sphere of radius 5 voxelises to its volume
+    pos = lattice((0, 0, 0), (10, 10, 10))
+    cube = fg.solid_cavity(fg.mf.Manifold.cube((10.0, 10.0, 10.0)))
+    r = fg.volumetric_fill(pos, np.ones(len(pos)), H, cube, 0.25)
+    assert r == fg.volumetric_fill(pos, np.ones(len(pos)), H, box(10), 0.25), r
+    sphere = fg.mf.Manifold.sphere(5.0, circular_segments=64)
+    r = fg.volumetric_fill(pos - 5.0, np.ones(len(pos)), H, fg.solid_cavity(sphere), 0.25)
+    assert abs(r["cavity_mm3"] / sphere.volume() - 1) < 0.01, (r, sphere.volume())
+    assert r["volumetric_fill"] > 0.99, r      # the whole cube's particles cover the sphere

@@ -70,8 +70,10 @@ def test_case_runs_the_first_percent_of_its_stroke(forging_run, name):
     assert s["max_abs_detF_minus_1"] < 0.1
     assert 0.0 <= s["flash_fraction"] < 0.25 and 0.0 <= s["die_fill_fraction"] <= 1.0
     if hasattr(case, "impression"):    # the closed impression, voxelised at l0 / 4, against its
-        # volume computed from the generated dies with manifold3d (yoke 9264, crank 9555 mm^3)
-        ref = {"yoke": 9264.0, "crank": 9555.0}[name]
+        # volume computed with manifold3d (from the generated dies: yoke 9264, crank 9555
+        # mm^3; the four-arm's cavity between its punches at the end of the stroke)
+        ref = (case.impression_solid(case.RES["test"]).volume() if name == "fourarm" else
+               {"yoke": 9264.0, "crank": 9555.0}[name])
         assert abs(s["fill"]["cavity_mm3"] / ref - 1) < 0.02, s["fill"]
         assert 0.0 <= s["fill"]["volumetric_fill"] <= 1.0, s["fill"]
     # stability numbers are in the summary and sane this early in the stroke

@@ -102,6 +102,20 @@ def flash_fraction(pos, l0):
     return 1.0 - float(fg.inside(fg.to_trimesh(cavity(32)), pos).mean())
 
 
+def impression_solid(l0):
+    """The closed cavity at the end of the stroke: the dies' cavity between the punch faces
+    (each has moved STROKE in from 0.1 mm off the billet's end)."""
+    xp = 0.5 * vars_for(l0)["LB"] + 0.1 - STROKE
+    box = fg.mf.Manifold.cube((2 * xp, 2 * (LARM + 1.0), 2 * (RH + 1.0))).translate(
+        (-xp, -(LARM + 1.0), -(RH + 1.0)))
+    return cavity() ^ box
+
+
+def impression(l0):
+    """The closed cavity for the volumetric fill."""
+    return fg.solid_cavity(impression_solid(l0))
+
+
 def cavity_faces(die, centroids):
     """The cavity faces the material must fill: all but the channel behind the punches."""
     return np.abs(centroids[:, 0]) < 0.5 * LB - STROKE + 0.5
