@@ -254,6 +254,7 @@ def postprocess(case, out, res):
         case=case.NAME, title=case.TITLE, res=res, l0_mm=l0,
         particles=n, particles_created=facts["particles"], lost_particles=(facts["particles"] or n) - n,
         billet_volume_mm3=round(n * l0 ** 3, 1),
+        part_volume_mm3=round(float(case.part_volume(l0)), 1) if hasattr(case, "part_volume") else None,
         steps=done.get("step", int(d["step"][-1])), frames=len(frames),
         stroke_mm=done.get("stroke", float(d["stroke_mm"][-1])),
         stroke_pct=done.get("pct", float(pct[-1])),

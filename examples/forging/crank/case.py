@@ -243,6 +243,10 @@ def flash_fraction(pos, l0):
     return fg.plate_flash_fraction(half_thickness, pos, l0)
 
 
+def part_volume(l0):
+    return part_solid().volume()
+
+
 def impression(l0):
     """The closed impression (part plus flash gap over its plan), for the volumetric fill."""
     return fg.plate_cavity(half_thickness, [-26, -16, -10, 26, 18, 10], FLASH_GAP)

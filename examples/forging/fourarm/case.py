@@ -111,6 +111,11 @@ def impression_solid(l0):
     return cavity() ^ box
 
 
+def part_volume(l0):
+    """The joint is the closed cavity it is forged in."""
+    return impression_solid(l0).volume()
+
+
 def impression(l0):
     """The closed cavity for the volumetric fill."""
     return fg.solid_cavity(impression_solid(l0))

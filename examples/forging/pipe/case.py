@@ -111,6 +111,15 @@ def shape_check(frame, l0, stroke_done):
                 cup_height_error=round(h_top / float(h_volume) - 1.0, 4))
 
 
+def part_volume(l0):
+    """The cup: the container to its rim less the punch at the end of the stroke (the
+    bottom HB - STROKE thick), with the material the punch's nose fillet leaves (Pappus:
+    area (1 - pi/4) r^2 at radius RP - r (10 - 3 pi)/(12 - 3 pi))."""
+    bottom = HB - STROKE
+    fillet = 2 * np.pi * (RP - RNOSE * (10 - 3 * np.pi) / (12 - 3 * np.pi)) * (1 - np.pi / 4) * RNOSE ** 2
+    return np.pi * (RC ** 2 * HC - RP ** 2 * (HC - bottom)) + fillet
+
+
 def cavity_faces(die, centroids):
     """Faces of a die's map that belong to the cavity (for the fill fraction)."""
     return np.ones(len(centroids), bool)

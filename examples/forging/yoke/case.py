@@ -97,6 +97,10 @@ def flash_fraction(pos, l0):
     return fg.plate_flash_fraction(half_thickness, pos, l0)
 
 
+def part_volume(l0):
+    return part_solid().volume()
+
+
 def impression(l0):
     """The closed impression (part plus flash gap over its plan), for the volumetric fill."""
     return fg.plate_cavity(half_thickness, [-27, -17, -6, 27, 17, 6], FLASH_GAP)
