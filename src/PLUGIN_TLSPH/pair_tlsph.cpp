@@ -1156,7 +1156,7 @@ void PairTLSPH::write_restart(FILE *fp)
     const std::vector<double> flat = mat[i].table ? mat[i].table->pack() : std::vector<double>();
     const int n = flat.size();
     fwrite(&n, sizeof(int), 1, fp);
-    fwrite(flat.data(), sizeof(double), n, fp);
+    if (n > 0) fwrite(flat.data(), sizeof(double), n, fp);    // an empty vector's data() may be null
   }
   // the state fix's ID, where it holds a history (after the first partner build)
   const std::string sid = state && state->built ? state->id : "";
