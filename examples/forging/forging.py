@@ -178,9 +178,8 @@ def complete_kernel(pos, h, tol=0.03):
     parts.create_property("Position", data=pos)
     dc.objects.append(parts)
     idx, delta = CutoffNeighborFinder(h, dc).find_all()
-    q = np.linalg.norm(delta, axis=1) / h
-    w = (1 - q) ** 4 * (1 + 4 * q)
-    wsum = np.bincount(idx[:, 0], weights=w, minlength=len(pos)) + 1.0    # self: W(0)
+    w = wendland(np.linalg.norm(delta, axis=1), h)
+    wsum = np.bincount(idx[:, 0], weights=w, minlength=len(pos)) + wendland(0.0, h)    # self
     moment = np.stack([np.bincount(idx[:, 0], weights=w * delta[:, k], minlength=len(pos))
                        for k in range(3)], axis=1)
     return np.linalg.norm(moment, axis=1) / (wsum * h) < tol

@@ -105,8 +105,11 @@ def half_thickness(x, y, preform=True):
     return t
 
 
+PART_BOUNDS = [-26, -16, -10, 26, 18, 10]    # x0 y0 z0 x1 y1 z1 of the part (mm)
+
+
 def part_solid(edge=0.5, preform=True):
-    return fg.plate_part(lambda x, y: half_thickness(x, y, preform), [-26, -16, -10, 26, 18, 10], edge)
+    return fg.plate_part(lambda x, y: half_thickness(x, y, preform), PART_BOUNDS, edge)
 
 
 def _placement(l0):
@@ -249,7 +252,7 @@ def part_volume(l0):
 
 def impression(l0):
     """The closed impression (part plus flash gap over its plan), for the volumetric fill."""
-    return fg.plate_cavity(half_thickness, [-26, -16, -10, 26, 18, 10], FLASH_GAP)
+    return fg.plate_cavity(half_thickness, PART_BOUNDS, FLASH_GAP)
 
 
 def cavity_faces(die, centroids):

@@ -76,8 +76,11 @@ def half_thickness(x, y, preform=True):
     return t
 
 
+PART_BOUNDS = [-27, -17, -6, 27, 17, 6]    # x0 y0 z0 x1 y1 z1 of the part (mm)
+
+
 def part_solid(edge=0.5, preform=True):
-    return fg.plate_part(lambda x, y: half_thickness(x, y, preform), [-27, -17, -6, 27, 17, 6], edge)
+    return fg.plate_part(lambda x, y: half_thickness(x, y, preform), PART_BOUNDS, edge)
 
 
 def vars_for(l0):
@@ -103,7 +106,7 @@ def part_volume(l0):
 
 def impression(l0):
     """The closed impression (part plus flash gap over its plan), for the volumetric fill."""
-    return fg.plate_cavity(half_thickness, [-27, -17, -6, 27, 17, 6], FLASH_GAP)
+    return fg.plate_cavity(half_thickness, PART_BOUNDS, FLASH_GAP)
 
 
 def cavity_faces(die, centroids):
