@@ -1153,7 +1153,8 @@ void PairTLSPH::write_restart(FILE *fp)
     mat[i].each_coefficient([&](const char *, auto &x) { val.push_back(to_double(x)); });
   fwrite(val.data(), sizeof(double), val.size(), fp);
   for (int i = 1; i <= atom->ntypes; i++) {    // the flow stress tables, per type
-    const std::vector<double> flat = mat[i].table ? mat[i].table->pack() : std::vector<double>();
+    const auto &table = mat[i].strength.get<StrengthTable>().table;
+    const std::vector<double> flat = table ? table->pack() : std::vector<double>();
     const int n = flat.size();
     fwrite(&n, sizeof(int), 1, fp);
     if (n > 0) fwrite(flat.data(), sizeof(double), n, fp);    // an empty vector's data() may be null
@@ -1204,6 +1205,11 @@ void PairTLSPH::read_restart(FILE *fp)
       for (int c = 0; c < head[0]; c++)
         if (in_file[c] == name) from_double(x, val[(size_t) (i - 1) * head[0] + c]);
     });
+    if (mat[i].eos.kind < 0 || mat[i].eos.kind >= EOS::count || mat[i].strength.kind < 0 ||
+        mat[i].strength.kind >= Strength::count)
+      error->all(FLERR, "Pair tlsph: the restart file's type {} has EOS model {} and strength "
+                 "model {}; this plugin knows {} and {} (written by a newer plugin?)",
+                 i, mat[i].eos.kind, mat[i].strength.kind, EOS::count, Strength::count);
     if (mat[i].set) mat[i].derive();
   }
   for (int i = 1; i <= n; i++) {    // the flow stress tables (none in a version 2 file)
@@ -1215,12 +1221,13 @@ void PairTLSPH::read_restart(FILE *fp)
     MPI_Bcast(flat.data(), len, MPI_DOUBLE, 0, world);
     if (len > 0) {
       try {
-        mat[i].table = std::make_shared<const FlowTable>(FlowTable::unpack(flat.data(), len));
+        mat[i].strength.get<StrengthTable>().table =
+            std::make_shared<const FlowTable>(FlowTable::unpack(flat.data(), len));
       } catch (std::exception &e) {
         error->all(FLERR, "Pair tlsph: {}", e.what());
       }
     }
-    if (mat[i].strength == StrengthKind::TABLE && !mat[i].table)
+    if (mat[i].strength.is<StrengthTable>() && !mat[i].strength.get<StrengthTable>().table)
       error->all(FLERR, "Pair tlsph: the restart file has no flow stress table for type {}", i);
   }
   for (int i = 0; i <= n; i++)
