@@ -25,11 +25,9 @@ struct EOSLog {
   template <class V> void each_coefficient(V &&) {}
   void read(CoeffWords &) {}
   double pressure(double K, double J) const { return -K * std::log(J); }
-  double energy(double K, double J) const
-  {
-    const double lj = std::log(J);
-    return 0.5 * K * lj * lj;
-  }
+  // -integral of -K ln J' dJ' from 1 to J (0.5 K ln^2 J would belong to a Kirchhoff
+  // pressure -K ln J, i.e. a Cauchy pressure -K ln J / J)
+  double energy(double K, double J) const { return K * (J * std::log(J) - J + 1.0); }
   double bulk(double K) const { return K; }
 };
 

@@ -1,7 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   TLSPH plugin: material sub-models of pair tlsph, one small unit each.
-   EOS: pressure from the total volume ratio J (so volume never drifts during plastic flow).
-   Strength: deviatoric stress update in the unrotated frame with radial return.
+   TLSPH plugin: the material of one atom type of pair tlsph: its elastic constants, its
+   EOS and strength models (tlsph_eos.h, tlsph_strength.h: pressure from the total volume
+   ratio J, so volume never drifts during plastic flow; the deviatoric update in the
+   unrotated frame with radial return), heating, failure and the numerical effects.
    Section and equation numbers refer to Manson (2019), "Modelling closed-die forging
    operations using TLSPH".
 ------------------------------------------------------------------------- */
