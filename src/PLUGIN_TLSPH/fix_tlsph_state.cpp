@@ -24,7 +24,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int RESTART_VERSION = 10;    // layout of the global and per-atom records
+static constexpr int RESTART_VERSION = 11;    // layout of the global and per-atom records
 
 // every state column has exactly one name, the names in column order (a new column
 // without a name does not compile)

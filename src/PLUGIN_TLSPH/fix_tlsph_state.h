@@ -35,7 +35,10 @@ class FixTLSPHState : public Fix {
     SHAPE = 31,       // the particle's cell in the frame of the last reset, C (symmetric:
                       // xx yy zz xy xz yz): its current shape is F C F^T; C = F_total
                       // F_total^T unless fix tlsph/die surface yes limits its aspect (6)
-    NSTATE = 37
+    FAILED = 37,      // 1 once a failure criterion of the particle is met (tlsph_failure.h):
+                      // its bonds separate from the next step on
+    DAMAGE = 38,      // Johnson-Cook damage, the sum of d(eps_p) / eps_f (failure johnson_cook)
+    NSTATE = 39
   };
   // the columns by name (compute tlsph/history): a sub-model's history is appended here
   // with a name, so that its column numbers and the documented ones never move
@@ -51,7 +54,8 @@ class FixTLSPHState : public Fix {
       {"resets", NRESET, 1},   {"temperature", TEMP, 1},
       {"broken_bonds", NBROKEN, 1}, {"hourglass_force", HGPREV, 3},
       {"phi0", PHI0, 1},       {"consistency", CROWD, 1},
-      {"cell", SHAPE, 6}};
+      {"cell", SHAPE, 6},     {"failed", FAILED, 1},
+      {"damage", DAMAGE, 1}};
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {
     B_WL = 0,    // partner volume times kernel value over the reference length, V_j W(|X_ij|) / |X_ij|

@@ -61,7 +61,7 @@ PairTLSPH::PairTLSPH(LAMMPS *lmp) :
   restartinfo = 1;
   manybody_flag = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
-  comm_forward = 3;    // plastic strain of ghosts (failure), their consistency factors or X0
+  comm_forward = 3;    // ghosts' failed flags, their consistency factors or X0
   comm_reverse = 3;    // hourglass force on ghosts, for the hourglass work
   cut_factor = 1.5;
 }
@@ -536,7 +536,7 @@ void PairTLSPH::compute(int eflag, int vflag)
   if (spacing_stale || neighbor->ago == 0) refresh_spacing();    // V0 or atom order changed
   // the effects each type asks for; the scene's own: the tallies and the reset trigger
   int fl = tally_requested ? OUT : 0, any = 0;
-  bool fail_plastic = false;
+  bool fail_particle = false;
   if (reset_up > 0.0 || reset_length > 0.0) {
     fl |= TRIP;
     if (atom->nmax > nmax_trip) {
@@ -549,11 +549,11 @@ void PairTLSPH::compute(int eflag, int vflag)
   for (int t = 1; t <= atom->ntypes; t++) {
     if (mat[t].q1 > 0.0 || mat[t].q2 > 0.0) type_fl[t] |= VISC;
     if (mat[t].Hg > 0.0) type_fl[t] |= HG;
-    if (mat[t].fail_plastic > 0.0 || mat[t].fail_stretch > 0.0) type_fl[t] |= FAIL;
-    fail_plastic = fail_plastic || mat[t].fail_plastic > 0.0;
+    if (mat[t].failure.any()) type_fl[t] |= FAIL;
+    fail_particle = fail_particle || mat[t].failure.particle();
     any |= type_fl[t];
   }
-  if (fail_plastic) comm->forward_comm(this);    // ghosts' plastic strain
+  if (fail_particle) comm->forward_comm(this);    // ghosts' failed flags
   // the step's loop, instantiated for exactly the effects a type asks for: one pass per
   // distinct set over the particles of those types, so a type pays only for its own
   dt_crit = dt_damp = 1.0e300;
@@ -633,7 +633,7 @@ void PairTLSPH::forward_reference()
     for (int k = 0; k < 3; k++) xref[3 * i + k] = state->state[i][Col::X0 + k];
   comm_mode = REFERENCE;
   comm->forward_comm(this);
-  comm_mode = PLASTIC_STRAIN;
+  comm_mode = FAILED;
 }
 
 void PairTLSPH::consistency_forces()
@@ -666,7 +666,7 @@ void PairTLSPH::consistency_forces()
   }
   comm_mode = CONSISTENCY;
   comm->forward_comm(this);
-  comm_mode = PLASTIC_STRAIN;
+  comm_mode = FAILED;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (!(mask[i] & gbit)) continue;
@@ -714,7 +714,7 @@ int PairTLSPH::pack_forward_comm(int n, int *ids, double *buf, int, int *)
     }
     return 2 * n;
   }
-  for (int k = 0; k < n; k++) buf[k] = state->state[ids[k]][Col::EPSP];
+  for (int k = 0; k < n; k++) buf[k] = state->state[ids[k]][Col::FAILED];
   return n;
 }
 
@@ -728,7 +728,7 @@ void PairTLSPH::unpack_forward_comm(int n, int first, double *buf)
     for (int k = 0; k < 2 * n; k++) cfac[2 * (size_t) first + k] = buf[k];
     return;
   }
-  for (int k = 0; k < n; k++) state->state[first + k][Col::EPSP] = buf[k];
+  for (int k = 0; k < n; k++) state->state[first + k][Col::FAILED] = buf[k];
 }
 
 int PairTLSPH::pack_reverse_comm(int n, int first, double *buf)
@@ -920,11 +920,10 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
       const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
       if (FL & TRIP)    // reset trigger: change of the pair separation
         k.trip2 = std::max(k.trip2, (dx - dX).squaredNorm());
-      if (FL & FAIL) {    // separation: stretch or plastic strain of either side
-        const Material &mj = mat[atom->type[j]];
-        if ((m.fail_stretch > 0.0 && dx.norm() > (1.0 + m.fail_stretch) * dX.norm()) ||
-            (m.fail_plastic > 0.0 && st[i][Col::EPSP] > m.fail_plastic) ||
-            (mj.fail_plastic > 0.0 && st[j][Col::EPSP] > mj.fail_plastic))
+      if (FL & FAIL) {    // separation: the bond's stretch, or either side has failed
+        const FailureStretch &fs = m.failure.get<FailureStretch>();
+        if ((fs.on() && fs.bond_fails(dx.norm(), dX.norm())) || st[i][Col::FAILED] > 0.0 ||
+            st[j][Col::FAILED] > 0.0)
           gone.push_back(p);
       }
     }
@@ -950,10 +949,11 @@ bool PairTLSPH::constitutive(int i, const Kinematics &k, bool advance, Constitut
   c.J = J;
   c.L = k.Fd * Finv;
   c.s = sym_from6(&st[Col::SDEV]);
+  double deps = 0.0;
   if (advance) {
     const double dt = update->dt;
     const Mat3 d = c.R.transpose() * (0.5 * (c.L + c.L.transpose())) * c.R;
-    const double deps = update_deviator(m, d, dt, c.s, st[Col::EPSP], st[Col::EPSP_RATE], st[Col::TEMP]);
+    deps = update_deviator(m, d, dt, c.s, st[Col::EPSP], st[Col::EPSP_RATE], st[Col::TEMP]);
     sym_to6(c.s, &st[Col::SDEV]);
     st[Col::EPSP] += deps;
     st[Col::EPSP_RATE] = deps / dt;
@@ -968,6 +968,11 @@ bool PairTLSPH::constitutive(int i, const Kinematics &k, bool advance, Constitut
   }
   const Mat3 sigma = TLSPH::cauchy_stress(c.R, c.s, p_eos);    // Eq. 19
   c.A = (vol0 * J) * sigma * Finv.transpose();                  // V_i P_i
+  if ((FL & FAIL) && advance && st[Col::FAILED] == 0.0 && m.failure.particle()) {
+    const Mat3 Ftot = k.F * mat_from9(&st[Col::FTOT]);
+    const FailureInput in{st[Col::EPSP], deps, st[Col::EPSP_RATE], sigma, Ftot, st[Col::DAMAGE]};
+    if (m.failure.particle_fails(in)) st[Col::FAILED] = 1.0;    // its bonds go next step
+  }
   c.e = 0.0;    // stored elastic energy of i, when an output or tally needs it
   if ((FL & OUT) || eflag_either) {
     c.e = elastic_energy(m, c.s, J, vol0, st[Col::VOLINIT]);

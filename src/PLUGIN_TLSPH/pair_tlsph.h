@@ -133,7 +133,7 @@ class PairTLSPH : public Pair {
   bool consistency_on;          // some type has the volume-consistency penalty
   std::vector<double> cfac;     // per local and ghost atom: consistency factor P, support radius
   std::vector<double> xref;     // per local and ghost atom: reference position X0 (3)
-  enum { PLASTIC_STRAIN, CONSISTENCY, REFERENCE } comm_mode = PLASTIC_STRAIN;    // forward comm
+  enum { FAILED, CONSISTENCY, REFERENCE } comm_mode = FAILED;    // forward comm
   void consistency_forces();
 };
 

@@ -73,21 +73,6 @@ template <size_t N> std::string names(const Reader (&table)[N])
   return s;
 }
 
-// the kind word of a keyword with several models (failure plastic_strain|stretch), then
-// that model's reader
-template <size_t N>
-void choose(Words &w, Material &m, const char *what, const Reader (&table)[N], bool once_per_kind)
-{
-  const std::string kind = w.word(what);
-  for (const Reader &r : table)
-    if (kind == r.name) {
-      if (once_per_kind) w.seen.once(std::string(what) + " " + kind);
-      r.read(w, m);
-      return;
-    }
-  w.fail(fmt::format("{} '{}' unknown; expected {}", what, kind, names(table)));
-}
-
 // the model word of a sub-model family (eos log|linear|polynomial), then its read()
 template <class Family> void choose_model(Words &w, Family &family, const char *what)
 {
@@ -138,25 +123,15 @@ void read_heating(Words &w, Material &m)
   w.require(m.heat_cp > 0.0, "heating cp must be > 0", m.heat_cp);
 }
 
-// ---- failure: a bond breaks at a plastic strain or a stretch (each kind once)
-
-double failure_value(Words &w, const char *what)
-{
-  const double v = w.number(what);
-  w.require(v > 0.0, std::string(what) + " must be > 0", v);
-  return v;
-}
-
-const Reader FAILURE_MODELS[] = {
-    {"plastic_strain",
-     [](Words &w, Material &m) { m.fail_plastic = failure_value(w, "failure plastic_strain"); }},
-    {"stretch", [](Words &w, Material &m) { m.fail_stretch = failure_value(w, "failure stretch"); }},
-};
+// ---- failure: the kinds of tlsph_failure.h, each kind once, several together
 
 void read_failure(Words &w, Material &m)
 {
   if (!w.left(2)) w.fail("failure needs a kind and a value");
-  choose(w, m, "failure", FAILURE_MODELS, true);
+  const std::string kind = w.word("failure");
+  w.seen.once("failure " + kind);
+  if (!m.failure.choose(kind, [&](auto &model) { model.read(w); }))
+    w.fail(fmt::format("failure '{}' unknown; expected {}", kind, Failure::names()));
 }
 
 // ---- numerical effects: artificial viscosity (Eq. 13-14), hourglass control (Eq. 16-18),

@@ -2,7 +2,8 @@
    TLSPH plugin: the material of one atom type of pair tlsph: its elastic constants, its
    EOS and strength models (tlsph_eos.h, tlsph_strength.h: pressure from the total volume
    ratio J, so volume never drifts during plastic flow; the deviatoric update in the
-   unrotated frame with radial return), heating, failure and the numerical effects.
+   unrotated frame with radial return), its failure kinds (tlsph_failure.h), heating and
+   the numerical effects.
    Section and equation numbers refer to Manson (2019), "Modelling closed-die forging
    operations using TLSPH".
 ------------------------------------------------------------------------- */
@@ -10,6 +11,7 @@
 #define TLSPH_MATERIAL_H
 
 #include "tlsph_eos.h"
+#include "tlsph_failure.h"
 #include "tlsph_strength.h"
 #include "tlsph_tensor.h"
 
@@ -25,9 +27,7 @@ struct Material {
   // temperature: initial value, plastic heating dT = beta sigma_y d(eps_p) / (rho cp)
   double T_init = 0.0, heat_beta = 0.0, heat_cp = 0.0;
   bool T_given = false;
-  // material separation: a bond breaks when either particle's plastic strain exceeds
-  // fail_plastic or the bond's stretch |x_ij|/|X_ij| - 1 exceeds fail_stretch (0 = off)
-  double fail_plastic = 0.0, fail_stretch = 0.0;
+  Failure failure;      // tlsph_failure.h (default none)
   // effects (Eq. 13-14 and 16-18); visc_switch scales the viscosity by the volumetric share
   // of the rate of deformation (viscosity_switch), hg_elastic keeps the elastic hourglass
   // form (Eq. 18) in plastic flow instead of switching to the viscous one
@@ -48,7 +48,7 @@ struct Material {
     v("eos", eos.kind), eos.each_coefficient(v);
     v("strength", strength.kind), strength.each_coefficient(v);
     v("T_init", T_init), v("heat_beta", heat_beta), v("heat_cp", heat_cp), v("T_given", T_given);
-    v("fail_plastic", fail_plastic), v("fail_stretch", fail_stretch);
+    failure.each_coefficient(v);
     v("q1", q1), v("q2", q2), v("visc_switch", visc_switch), v("Hg", Hg), v("hg_elastic", hg_elastic);
     v("consistency", consistency);
     v("set", set);

@@ -3,6 +3,7 @@
 // pressure as minus the derivative of its stored energy, and the radial return of every
 // plastic model landing on its flow stress.
 #include "tlsph_eos.h"
+#include "tlsph_failure.h"
 #include "tlsph_strength.h"
 
 #include <gtest/gtest.h>
@@ -93,4 +94,47 @@ TEST(StrengthModels, RadialReturnMeetsTheConsistencyCondition)
   Mat3 s = Mat3::Zero();
   EXPECT_EQ(radial_return(StrengthElastic{}, G, d, dt, s, 0.0, 0.0, 0.0), 0.0);
   EXPECT_NEAR(s(0, 1), 2.0 * G * 0.02, 1e-14);    // the trial stress, unreturned
+}
+
+// failure kinds: a set, each on by its coefficients; the particle criteria at their limits
+TEST(FailureModels, KindsCombineAndFailAtTheirLimits)
+{
+  Failure f;
+  EXPECT_FALSE(f.any());
+  f.get<FailureStretch>().s = 0.5;
+  EXPECT_TRUE(f.any());
+  EXPECT_FALSE(f.particle());    // stretch acts on bonds
+  f.get<FailurePrincipalStress>().s = 1.0;
+  EXPECT_TRUE(f.particle());
+  Mat3 sigma = Mat3::Zero(), F = Mat3::Identity();
+  double damage = 0.0;
+  sigma(0, 1) = sigma(1, 0) = 0.99;    // pure shear: principal stresses +-0.99
+  EXPECT_FALSE(f.particle_fails({0.0, 0.0, 0.0, sigma, F, damage}));
+  sigma(0, 1) = sigma(1, 0) = 1.01;
+  EXPECT_TRUE(f.particle_fails({0.0, 0.0, 0.0, sigma, F, damage}));
+
+  Failure g;
+  g.get<FailurePrincipalStrain>().e = 0.1;
+  F(2, 2) = std::sqrt(1.0 + 2.0 * 0.0999);    // Green-Lagrange E_zz = 0.0999
+  EXPECT_FALSE(g.particle_fails({0.0, 0.0, 0.0, sigma, F, damage}));
+  F(2, 2) = std::sqrt(1.0 + 2.0 * 0.1001);
+  EXPECT_TRUE(g.particle_fails({0.0, 0.0, 0.0, sigma, F, damage}));
+}
+
+TEST(FailureModels, JohnsonCookDamageSumsStrainOverFailureStrain)
+{
+  Failure f;
+  auto &jc = f.get<FailureJohnsonCook>();
+  jc.D1 = 0.05, jc.D2 = 0.1, jc.D3 = -1.5, jc.D4 = 0.0, jc.epsdot0 = 1.0;
+  Mat3 sigma = Mat3::Zero(), F = Mat3::Identity();
+  sigma(2, 2) = 0.5;    // uniaxial tension: triaxiality 1/3
+  const double ef = 0.05 + 0.1 * std::exp(-0.5);
+  EXPECT_NEAR(jc.failure_strain(sigma, 0.0), ef, 1e-15);
+  double damage = 0.0;
+  int steps = 0;
+  while (!f.particle_fails({0.0, 0.01 * ef, 0.0, sigma, F, damage})) steps++;
+  EXPECT_EQ(steps, 99);    // the 100th increment of ef / 100 reaches D = 1
+  EXPECT_NEAR(damage, 1.0, 1e-12);
+  sigma(2, 2) = -0.5;    // compression: triaxiality -1/3, a larger failure strain
+  EXPECT_NEAR(jc.failure_strain(sigma, 0.0), 0.05 + 0.1 * std::exp(0.5), 1e-15);
 }

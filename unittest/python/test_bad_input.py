@@ -173,6 +173,22 @@ CASES = [
          ["failure needs a kind and a value"]),
     case("pc_failure_negative", PAIR, dict(coeff=f"1 1 {STEEL} failure plastic_strain -0.2"),
          ["failure plastic_strain must be > 0"]),
+    case("pc_failure_unknown", PAIR, dict(coeff=f"1 1 {STEEL} failure cracks 0.2"),
+         ["failure 'cracks' unknown; expected plastic_strain, principal_stress, principal_strain, "
+          "johnson_cook or stretch"]),
+    case("pc_failure_stress_zero", PAIR, dict(coeff=f"1 1 {STEEL} failure principal_stress 0"),
+         ["failure principal_stress must be > 0, got 0"]),
+    case("pc_failure_jc_too_few", PAIR, dict(coeff=f"1 1 {STEEL} failure johnson_cook 0.05 0.1 -1.5"),
+         ["missing value for failure johnson_cook D4"]),
+    case("pc_failure_jc_strain", PAIR,
+         dict(coeff=f"1 1 {STEEL} failure johnson_cook -0.2 0.1 -1.5 0 1"),
+         ["D1 + D2 (the failure strain at zero triaxiality) must be > 0, got -0.1"]),
+    case("pc_failure_jc_epsdot0", PAIR,
+         dict(coeff=f"1 1 {STEEL} failure johnson_cook 0.05 0.1 -1.5 0 0"),
+         ["failure johnson_cook epsdot0 must be > 0, got 0"]),
+    case("pc_failure_jc_twice", PAIR,
+         dict(coeff=f"1 1 {STEEL} failure johnson_cook 0.05 0.1 -1.5 0 1 failure johnson_cook 0.1 0.1 0 0 1"),
+         ["'failure johnson_cook' is given twice"]),
     case("pc_viscosity_one_value", PAIR, dict(coeff=f"1 1 {STEEL} viscosity 0.6"), ["missing value"]),
     case("pc_strength_no_value", PAIR, dict(coeff=f"1 1 {STEEL} strength"),
          ["missing value for strength"]),
@@ -343,8 +359,8 @@ CASES = [
     case("history_no_name", "tlsph/history", dict(extra="compute h all tlsph/history"),
          ["needs at least one name"]),
     case("history_unknown_name", "tlsph/history",
-         dict(extra="compute h all tlsph/history plastic_strain damage"),
-         ["'damage' unknown", "plastic_strain", "temperature", "cell"]),
+         dict(extra="compute h all tlsph/history plastic_strain damge"),
+         ["'damge' unknown", "plastic_strain", "temperature", "damage"]),
     case("history_name_twice", "tlsph/history",
          dict(extra="compute h all tlsph/history temperature temperature"),
          ["'temperature' is given twice"]),
@@ -411,8 +427,8 @@ def scripted(c, tmp_path):
     rst = tmp_path / "w.restart"
     stl = "plane.stl"
     if c["script"] == "state_layout":
-        # fix tlsph/state global record: int size 64, then 7, version 10, capacity, built, 4 works
-        patch(rst, struct.pack("<i", 64) + struct.pack("<dd", 7.0, 10.0),
+        # fix tlsph/state global record: int size 64, then 7, version 11, capacity, built, 4 works
+        patch(rst, struct.pack("<i", 64) + struct.pack("<dd", 7.0, 11.0),
               struct.pack("<i", 64) + struct.pack("<dd", 7.0, 99.0))
     elif c["script"] == "die_record":
         # fix tlsph/die global record: int size (17 + 2 x 8 faces) x 8, then version 3, 8 faces

@@ -268,10 +268,10 @@ def test_upsetting_energy_and_speed_continuous_at_resets(tmp_path):
 
 def test_history_by_name_is_the_state_fix_columns(tmp_path):
     # compute tlsph/history gives fix tlsph/state's columns by name: every name, in the
-    # table's order, is the whole per-atom array of the fix (37 columns) after a shear
+    # table's order, is the whole per-atom array of the fix (39 columns) after a shear
     # with plastic flow and resets; a subset comes in the order it is given
     names = ("x0 vol0 volinit sdev plastic_strain plastic_strain_rate partners ftot resets "
-             "temperature broken_bonds hourglass_force phi0 consistency cell")
+             "temperature broken_bonds hourglass_force phi0 consistency cell failed damage")
     steps, dt = 400, 1e-5
     motion = f"variable rate equal {2.0 / (steps * dt)}\n" + SHEAR
     extra = (f"compute h all tlsph/history {names}\n"
@@ -282,7 +282,8 @@ def test_history_by_name_is_the_state_fix_columns(tmp_path):
                coeff=J2 + " hourglass 1", pair_args="cut_factor 2")
     d = read_dump(tmp_path / "hist.dump")
     assert d["f_state[24]"].max() >= 2 and d["f_state[12]"].max() > 0.5    # resets, flow
-    for k in range(1, 38):
+    for k in range(1, 40):
         assert np.array_equal(d[f"c_h[{k}]"], d[f"f_state[{k}]"]), k
+    assert "f_state[40]" not in d    # the names cover every column
     assert np.array_equal(d["c_hs[1]"], d["f_state[24]"])
     assert np.array_equal(d["c_hs[2]"], d["f_state[12]"])
