@@ -83,8 +83,10 @@ inline double eos_energy(const Material &m, double J)
 }
 
 // the deviatoric update with the chosen strength model (Eq. 21-25, tlsph_strength.h);
-// returns the plastic strain increment
-inline double update_deviator(const Material &m, const Mat3 &d, double dt, Mat3 &s, double epsp,
+// returns the plastic strain increment. Out of line: inlined into the stress stage, the
+// models' returns cost more than the call (cachegrind on the bench block: +0.35 % of the
+// run's instructions inlined, +0.07 % out of line, against the former enum switch)
+[[gnu::noinline]] inline double update_deviator(const Material &m, const Mat3 &d, double dt, Mat3 &s, double epsp,
                               double epsdot_old, double T)
 {
   return m.strength.visit(

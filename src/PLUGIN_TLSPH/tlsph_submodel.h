@@ -81,7 +81,10 @@ template <class... Models> struct Choice : Family<Models...> {
   template <class M> bool is() const { return kind == Base::template index_of<M>(); }
 
   // f(chosen model): the one dispatch point of the family
-  template <class F> decltype(auto) visit(F &&f) const { return visit_from<0>(std::forward<F>(f)); }
+  template <class F> decltype(auto) visit(F &&f) const
+  {
+    return visit_from<0>(std::forward<F>(f));
+  }
 
   // the model named name becomes the chosen one; on_chosen(model) reads it
   template <class F> bool choose(const std::string &name, F &&on_chosen)
