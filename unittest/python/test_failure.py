@@ -1,5 +1,7 @@
 """Material separation (oracle 6): a notched steel bar pulled apart separates at
-the notch, with no NaN, damage localised there, and broken bonds that stay broken."""
+the notch, with no NaN, damage localised there, and broken bonds that stay broken; the
+failure kinds (principal stress, principal strain across resets, Johnson-Cook damage) fail
+exactly the particles their definitions name."""
 from pathlib import Path
 
 import numpy as np
@@ -7,7 +9,7 @@ import pytest
 
 from conftest import lmp, read_dump, read_print
 
-SCRIPT = """
+BAR = """
 units si
 boundary s s s
 atom_style atomic
@@ -18,7 +20,9 @@ lattice sc 1.0
 region box block -1 6 -1 6 -2 24
 create_box 1 box
 region bar block 0 4 0 4 0 20
-region notch block -1 1.5 -1 6 9.5 10.5
+"""
+
+SCRIPT = BAR + """region notch block -1 1.5 -1 6 9.5 10.5
 create_atoms 1 region bar
 delete_atoms region notch
 mass 1 7.7e-6
@@ -91,18 +95,7 @@ def test_separation_on_two_ranks(tmp_path):
 # ---- the particle criteria against their definitions: an unnotched bar pulled at both
 # ends, every particle's state dumped at every step around the first failure
 
-PULL = """
-units si
-boundary s s s
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-neighbor 0.3 bin
-lattice sc 1.0
-region box block -1 6 -1 6 -2 24
-create_box 1 box
-region bar block 0 4 0 4 0 20
-create_atoms 1 region bar
+PULL = BAR + """create_atoms 1 region bar
 mass 1 7.7e-6
 pair_style tlsph
 pair_coeff 1 1 rho0 7.7e-6 E 210 nu 0.3 skr 2.01 {strength} failure {failure}
