@@ -959,10 +959,8 @@ bool PairTLSPH::constitutive(int i, const Kinematics &k, bool advance, Constitut
     st[Col::EPSP_RATE] = deps / dt;
     if (deps > 0.0) {
       const double wp = std::sqrt(1.5 * c.s.squaredNorm()) * deps;    // per current volume
-      if (m.heat_beta > 0.0) {
-        const double mi = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-        st[Col::TEMP] += m.heat_beta * wp * J * vol0 / (mi * m.heat_cp);
-      }
+      if (m.heating.on())
+        st[Col::TEMP] += m.heating.rise(wp, J * vol0, atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]]);
       if (FL & OUT) state->tally.plastic += wp * J * vol0;
     }
   }

@@ -115,14 +115,6 @@ void read_temperature(Words &w, Material &m)
   m.T_given = true;
 }
 
-void read_heating(Words &w, Material &m)
-{
-  m.heat_beta = w.number("heating beta");
-  m.heat_cp = w.number("heating cp");
-  w.require(m.heat_beta >= 0.0 && m.heat_beta <= 1.0, "heating beta must be in [0, 1]", m.heat_beta);
-  w.require(m.heat_cp > 0.0, "heating cp must be > 0", m.heat_cp);
-}
-
 // ---- failure: the kinds of tlsph_failure.h, each kind once, several together
 
 void read_failure(Words &w, Material &m)
@@ -167,7 +159,7 @@ const Reader KEYWORDS[] = {
     {"eos", [](Words &w, Material &m) { choose_model(w, m.eos, "eos"); }},
     {"strength", [](Words &w, Material &m) { choose_model(w, m.strength, "strength"); }},
     {"temperature", read_temperature},
-    {"heating", read_heating},
+    {"heating", [](Words &w, Material &m) { m.heating.read(w); }},
     {"failure", read_failure},
     {"viscosity", read_viscosity},
     {"hourglass", read_hourglass},
@@ -188,11 +180,19 @@ void check_together(Words &w, Material &m)
                          t.file, t.table->lowest(FlowTable::TEMPERATURE),
                          t.table->highest(FlowTable::TEMPERATURE)));
   }
-  if (m.heat_beta > 0.0 && m.strength.is<StrengthElastic>())
+  if (m.heating.on() && m.strength.is<StrengthElastic>())
     w.fail("heating needs a plastic strength model (j2, johnson_cook or table)");
 }
 
 }    // namespace
+
+void Heating::read(CoeffWords &w)
+{
+  beta = w.number("heating beta");
+  cp = w.number("heating cp");
+  w.require(beta >= 0.0 && beta <= 1.0, "heating beta must be in [0, 1]", beta);
+  w.require(cp > 0.0, "heating cp must be > 0", cp);
+}
 
 Material read_coeff(LAMMPS *lmp, int narg, char **arg, int first)
 {

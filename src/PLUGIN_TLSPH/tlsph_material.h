@@ -19,14 +19,28 @@
 
 namespace TLSPH {
 
+class CoeffWords;
+
+// plastic heating (Taylor-Quinney): a share beta of the plastic work heats the particle,
+// dT = beta w_p / (rho cp) with w_p = sigma_y d(eps_p) per volume (pair_coeff heating)
+struct Heating {
+  double beta = 0.0, cp = 0.0;
+  template <class V> void each_coefficient(V &&v) { v("heat_beta", beta), v("heat_cp", cp); }
+  void read(CoeffWords &w);
+  bool on() const { return beta > 0.0; }
+  // the temperature rise of a particle of the given mass and current volume
+  double rise(double wp, double volume, double mass) const { return beta * wp * volume / (mass * cp); }
+};
+
 struct Material {
   // common (paper Table 1 names)
   double rho0 = 0.0, E = 0.0, nu = 0.0, skr = 2.01;
   EOS eos;              // tlsph_eos.h (default log)
   Strength strength;    // tlsph_strength.h (default elastic)
-  // temperature: initial value, plastic heating dT = beta sigma_y d(eps_p) / (rho cp)
-  double T_init = 0.0, heat_beta = 0.0, heat_cp = 0.0;
+  // temperature: initial value (given, or the strength model's), and plastic heating
+  double T_init = 0.0;
   bool T_given = false;
+  Heating heating;
   Failure failure;      // tlsph_failure.h (default none)
   // effects (Eq. 13-14 and 16-18); visc_switch scales the viscosity by the volumetric share
   // of the rate of deformation (viscosity_switch), hg_elastic keeps the elastic hourglass
@@ -47,7 +61,7 @@ struct Material {
     v("rho0", rho0), v("E", E), v("nu", nu), v("skr", skr);
     v("eos", eos.kind), eos.each_coefficient(v);
     v("strength", strength.kind), strength.each_coefficient(v);
-    v("T_init", T_init), v("heat_beta", heat_beta), v("heat_cp", heat_cp), v("T_given", T_given);
+    v("T_init", T_init), heating.each_coefficient(v), v("T_given", T_given);
     failure.each_coefficient(v);
     v("q1", q1), v("q2", q2), v("visc_switch", visc_switch), v("Hg", Hg), v("hg_elastic", hg_elastic);
     v("consistency", consistency);
