@@ -8,6 +8,9 @@ through the annulus between punch and container, forming a cup (a pipe with a bo
 Dimensions (mm):
   container inner diameter 20, cavity depth 25 (the part's outer height)
   punch diameter 14, nose radius 1          -> pipe wall 3 mm, outer/inner diameter 20/14
+  punch land 2 mm (above the nose), shank relieved by 0.5 mm in radius behind it (a 45
+  degree step), as backward-extrusion punches are made: the cup's inner wall leaves the
+  punch behind the land instead of sliding along the whole shank
   billet diameter 20 (minus a 0.05 mm clearance), height 15   (volume 4712 mm^3)
   stroke 11 mm                              -> bottom thickness 4 mm
 The part (the cup of height 25 with a 4 mm bottom) holds 4621 mm^3: the billet is 2 %
@@ -34,6 +37,7 @@ RES = {"quick": 0.8, "paper": PARAMS["l0"], "test": 1.0}
 
 RC, HC = 10.0, 25.0          # container inner radius, cavity depth
 RP, RNOSE = 7.0, 1.0         # punch radius, nose radius
+LAND, RELIEF = 2.0, 0.5      # punch land above the nose, radial relief of the shank behind it
 HB = 15.0                    # billet height
 STROKE = 11.0                # punch travel
 WALL, LP = 5.0, 40.0         # container wall/bottom thickness, punch length
@@ -56,7 +60,7 @@ def vars_for(l0):
 
 
 def make_dies(outdir, l0):
-    """Write container.stl (inner wall + bottom) and punch.stl (nose, fillet and shank),
+    """Write container.stl (inner wall + bottom) and punch.stl (nose, land and shank),
     placed where the run starts: container bottom at z = 0, punch nose touching the
     billet top. Returns {die: trimesh} of the working surfaces."""
     hb = vars_for(l0)["HB"]
@@ -66,10 +70,13 @@ def make_dies(outdir, l0):
     container = fg.working_surface(
         cup, lambda c, n: (np.hypot(c[:, 0], c[:, 1]) < RC + 1e-6) & (c[:, 2] > -1e-6)
         & (c[:, 2] < HC - 1e-6))
-    # punch: revolve the (r, z) profile with a quarter-circle nose
+    # punch: revolve the (r, z) profile: a quarter-circle nose, the land, a 45 degree step
+    # to the relieved shank
     a = np.linspace(0, np.pi / 2, 9)
     nose = np.c_[RP - RNOSE + RNOSE * np.sin(a), RNOSE - RNOSE * np.cos(a)]
-    profile = np.vstack([[0, 0], nose, [RP, LP], [0, LP]])
+    zl = RNOSE + LAND
+    profile = np.vstack([[0, 0], nose, [RP, zl], [RP - RELIEF, zl + RELIEF],
+                         [RP - RELIEF, LP], [0, LP]])
     punch = fg.revolve(profile, segments=96).translate((0, 0, hb + 2 * GAP))
     punch = fg.to_trimesh(punch)
     # split the long wall strips of the cylinder into <= 2 mm facets: the die map (and so
@@ -123,3 +130,33 @@ def part_volume(l0):
 def cavity_faces(die, centroids):
     """Faces of a die's map that belong to the cavity (for the fill fraction)."""
     return np.ones(len(centroids), bool)
+
+
+def die_loads(out, frame, l0, stroke_done):
+    """Where the dies press on the part at the end. The wall's radial pressure -sigma_rr
+    (GPa, mean over the wall's particles, r > RP, in the last frame) in 4 mm bands of
+    height above the punch face: the first band is the working zone beside the punch's
+    nose and land; a free extruded wall carries almost none above it. The normal force
+    (kN) on the punch's land and on its relieved shank, from the last die map (mean over
+    its interval): the shank stays untouched when the wall is free."""
+    face = vars_for(l0)["HB"] + 2 * GAP - stroke_done
+    x, y, z = frame["x"], frame["y"], frame["z"]
+    r = np.hypot(x, y)
+    c, s = x / np.maximum(r, 1e-12), y / np.maximum(r, 1e-12)
+    srr = frame["sxx"] * c * c + frame["syy"] * s * s + 2.0 * frame["sxy"] * c * s
+    bands = {}
+    for lo in range(0, 20, 4):
+        sel = (r > RP) & (z >= face + lo) & (z < face + lo + 4)
+        if sel.sum() >= 10:
+            bands[f"{lo}-{lo + 4}"] = round(float(-srr[sel].mean()), 4)
+    pts, tris, cells = fg.read_vtp(fg.last_vtp(out, "punch"))
+    t = pts[tris]
+    cen = t.mean(axis=1)
+    area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+    h = cen[:, 2] - pts[:, 2].min()    # height above the punch face
+    force = cells["Pressure"] * area
+    land = (h > RNOSE + 1e-3) & (h < RNOSE + LAND - 1e-3)
+    shank = h > RNOSE + LAND + RELIEF + 1e-3
+    return dict(wall_radial_pressure_GPa_by_height_above_punch_face_mm=bands,
+                punch_land_force_kN=round(float(force[land].sum()), 2),
+                punch_shank_force_kN=round(float(force[shank].sum()), 2))
