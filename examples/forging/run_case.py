@@ -285,6 +285,7 @@ def postprocess(case, out, res):
                if hasattr(case, "shape_check") else None),
         die_loads=(case.die_loads(out, last, l0, done.get("stroke", float(d["stroke_mm"][-1])))
                    if hasattr(case, "die_loads") else None),
+        against_theory=case.against_theory(d, l0) if hasattr(case, "against_theory") else None,
         dissipation_share=(round(float((d["viscous_J"][-1] + d["hourglass_J"][-1])
                                        / d["work_J"][-1]), 4) if d["work_J"][-1] > 0 else None),
         kinetic_J_final=float(d["kinetic_J"][-1]), internal_J_final=float(d["internal_J"][-1]),

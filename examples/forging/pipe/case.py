@@ -160,3 +160,25 @@ def die_loads(out, frame, l0, stroke_done):
     return dict(wall_radial_pressure_GPa_by_height_above_punch_face_mm=bands,
                 punch_land_force_kN=round(float(force[land].sum()), 2),
                 punch_shank_force_kN=round(float(force[shank].sum()), 2))
+
+
+def force_estimate_kN():
+    """Punch force of backward extrusion from the empirical estimate for carbon steel used
+    in forming handbooks, p = sigma_y (1.15 + 3.45 ln(A0 / (A0 - A_punch))), on the punch's
+    area: 3.47 sigma_y, 267 kN for this container and punch (doc/accuracy-cost.md has it
+    beside an upper bound)."""
+    a0, ap = np.pi * RC ** 2, np.pi * RP ** 2
+    return MATERIAL["sigma_y"] * (1.15 + 3.45 * np.log(a0 / (a0 - ap))) * ap
+
+
+def against_theory(d, l0):
+    """The punch force's median over each tenth of the stroke over the estimate; the
+    second half is where backward extrusion holds its plateau."""
+    s = d["stroke_mm"] / vars_for(l0)["stroke"]
+    est = force_estimate_kN()
+    tenths = [float(np.median(np.abs(d["force_kN"][(s >= k / 10) & (s < (k + 1) / 10 + 1e-9)])))
+              for k in range(10)]
+    return dict(estimate_kN=round(float(est), 1),
+                force_by_tenth_kN=[round(f, 1) for f in tenths],
+                second_half_over_estimate=[round(f / est, 4) for f in tenths[5:]])
+
