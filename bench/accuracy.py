@@ -875,6 +875,9 @@ def write_doc(outdir):
         "log axes; points on the dashed Pareto front are those no other run beats on both. For a",
         "forging engineer the question is the punch force: the *upset* scene answers it most",
         "directly (a press-force error against the analytic frictionless upsetting force).",
+        "Forces with friction, against forming theory and an axisymmetric finite-element",
+        "solution (upsetting with Coulomb friction, backward extrusion), are in",
+        "[forming-theory.md](forming-theory.md).",
         "",
     ]
     for name, s in SCENES.items():
