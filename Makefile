@@ -50,7 +50,7 @@ SANITIZE_HOST ?= pypi
 sanitize: $(HOSTS_ENV)
 	tools/sanitize.sh $(SANITIZE_HOST)
 
-# the stability suite in full (long) mode on 1 and 2 ranks, with the four forging cases over
+# the stability suite in full (long) mode on 1 and 2 ranks (the bad-input catalogue too), with the four forging cases over
 # their whole stroke (2 ranks, about an hour on 2 cores); numbers in build/stability/summary.json
 # and build/forging/CASE-quick/summary.json, tables in doc/stability.md
 stability: build-pypi
@@ -58,6 +58,8 @@ stability: build-pypi
 	  $(TLSPH_CACHE)/venv-pypi/bin/python -m pytest -q -rxX unittest/python/test_stability.py \
 	  unittest/python/test_bad_input.py unittest/python/test_kill_restart.py \
 	  unittest/python/test_ranks.py || rc=1; \
+	TLSPH_BAD_INPUT_RANKS=2 TLSPH_HOST=pypi TLSPH_BUILD_DIR=$(CURDIR)/build/pypi \
+	  $(TLSPH_CACHE)/venv-pypi/bin/python -m pytest -q unittest/python/test_bad_input.py || rc=1; \
 	$(TLSPH_CACHE)/venv-pypi/bin/python tools/stability_doc.py; exit $$rc
 
 clean:

@@ -85,7 +85,8 @@ for b in sorted(src.glob("bad_input.*.json")):
     r = json.loads(b.read_text())
     if badl:
         badl.append("")
-    badl.append(f"Bad-input catalogue on host {r['host']}: {r['passed']} of {r['size']} cases pass "
+    badl.append(f"Bad-input catalogue on host {r['host']}, {r.get('ranks', 1)} MPI rank(s): "
+                f"{r['passed']} of {r['size']} cases pass "
                  f"({r['styles']} styles; {r['number_cases']} malformed-number cases, each naming "
                  f"the style and keyword in its ERROR line; test_errors.py adds "
                  f"{r['also_in_test_errors']} more){'; failed: ' + ', '.join(r['failed']) if r['failed'] else ''}.")

@@ -387,6 +387,8 @@ CASES = [
 ]
 
 RESULTS = {}
+# make stability runs the catalogue on 2 ranks as well (TLSPH_BAD_INPUT_RANKS=2)
+RANKS = int(os.environ.get("TLSPH_BAD_INPUT_RANKS", "1"))
 
 RESTART_WRITE = BASE.format(**{**GOOD, "coeff": f"1 1 {STEEL} strength j2 0.5 0.002",
                                "extra": DIE + "friction 0.2\n" + SC + "stiffness 80\n"
@@ -421,9 +423,9 @@ def scripted(c, tmp_path):
         if not (ROOT / "build" / host / "tlsphplugin.so").exists() or \
                 not (ROOT / "build" / other / "tlsphplugin.so").exists():
             pytest.skip("needs both hosts built")
-        lmp(RESTART_WRITE, tmp_path, host=other)
+        lmp(RESTART_WRITE, tmp_path, host=other, np_ranks=RANKS)
     else:
-        lmp(RESTART_WRITE, tmp_path)
+        lmp(RESTART_WRITE, tmp_path, np_ranks=RANKS)
     rst = tmp_path / "w.restart"
     stl = "plane.stl"
     if c["script"] == "state_layout":
@@ -449,7 +451,7 @@ def scripted(c, tmp_path):
     read = RESTART_READ.format(stl=stl)
     if c["script"] == "state_id":    # the state fix defined again under another ID
         read = read.replace("fix state all tlsph/state", "fix hist all tlsph/state")
-    return lmp(read, tmp_path, check=False, host=host)
+    return lmp(read, tmp_path, check=False, host=host, np_ranks=RANKS)
 
 
 HOST_VERSIONS = {"pypi": 20250722, "debian": 20250204}
@@ -465,7 +467,7 @@ def test_bad_input_stops_cleanly(tmp_path, c):
             data = STL[c["stl"]]
             path = tmp_path / "plane.stl"
             path.write_bytes(data) if isinstance(data, bytes) else path.write_text(data)
-        run = lmp(BASE.format(**{**GOOD, **c["changes"]}), tmp_path, check=False)
+        run = lmp(BASE.format(**{**GOOD, **c["changes"]}), tmp_path, check=False, np_ranks=RANKS)
     assert 0 < run.rc < 128, f"exit {run.rc}\n{run.out[-2000:]}"
     errors = run.errors()
     assert errors, run.out[-2000:]
@@ -499,8 +501,10 @@ def test_catalogue_size_and_summary():
                    passed=passed, failed=sorted(k for k, v in RESULTS.items() if not v),
                    number_cases=sum(c["number"] for c in CASES),
                    also_in_test_errors=len(test_errors.CASES),
-                   styles=len(styles))
-    (out / f"bad_input.{summary['host']}.json").write_text(json.dumps(summary, indent=1))
-    (out / "bad_input.json").write_text(json.dumps(summary, indent=1))
+                   styles=len(styles), ranks=RANKS)
+    tag = summary["host"] + ("" if RANKS == 1 else f".np{RANKS}")
+    (out / f"bad_input.{tag}.json").write_text(json.dumps(summary, indent=1))
+    if RANKS == 1:
+        (out / "bad_input.json").write_text(json.dumps(summary, indent=1))
     if len(RESULTS) == len(CASES):    # the whole catalogue ran in this session
         assert passed == len(CASES), summary["failed"]
