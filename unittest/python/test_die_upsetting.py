@@ -14,6 +14,7 @@ particles' surface points (fix tlsph/die surface yes) every layer carries the sa
 the cylinder stays straight, the force is exact on average, and with friction it follows
 the slab estimate.
 """
+import json
 import sys
 
 import numpy as np
@@ -175,6 +176,27 @@ def test_surface_load_with_friction_follows_the_slab_estimate(tmp_path):
     slab = flow_stress(h0, h) * A * (1 + mu * np.sqrt(4 * A / np.pi) / (3 * h))
     ratio = F[flow] / slab[flow]
     assert flow.sum() >= 8 and np.abs(ratio - 1).max() < 0.05, ratio    # measured -0.013 to -0.021
+
+
+def test_surface_load_with_high_friction_follows_the_finite_element_solution(tmp_path):
+    # mu 0.3: the slab estimate is itself 3.8-4.3 % above the axisymmetric rigid-plastic
+    # finite-element solution over 10-30 % reduction (bench/upset_reference.py: the
+    # interface sticks near the centre, where the slab method takes the friction stress as
+    # mu p). Against that solution the force is within 5 % over 10-20 % reduction
+    # (measured -2.8 to -2.5 %; against the slab estimate -6.6 to -6.4 %)
+    ref = json.loads((ROOT / "bench" / "upset_reference.json").read_text())
+    rows = [r for r in ref["table"] if r["mu"] == 0.3 and not r["cap"]]
+    red = np.array([0.0] + [r["reduction"] for r in rows])
+    fe_ratio = np.array([1.0] + [r["ratio_quoted"] for r in rows])
+    r = upset(tmp_path, radius=6.0, height=6.0, mu=0.3, stroke=1.3, steps=1800, die="surface yes",
+              extra="fix reset all tlsph/reset up 0.25")
+    h, F, A0, h0 = r["h"], r["F"], r["A0"], r["h0"]
+    reduction = 1 - h / h0
+    A = A0 * h0 / h
+    fe = np.interp(reduction, red, fe_ratio) * flow_stress(h0, h) * A
+    window = (reduction >= 0.1) & (reduction <= 0.2)
+    ratio = F[window] / fe[window]
+    assert window.sum() >= 8 and np.abs(ratio - 1).max() < 0.05, ratio
 
 
 def test_half_height_upsetting_with_resets_keeps_volume_force_and_little_dissipation(tmp_path):
