@@ -69,7 +69,18 @@ struct EOSPolynomial {
   double bulk(double) const { return c1; }
 };
 
-using EOS = Choice<EOSLog, EOSLinear, EOSPolynomial>;
+// no pressure: the deviatoric stress only (MACHDYN's *EOS_NONE); the wave speed of the step
+// limit is then the shear modulus's, sqrt(4 G / (3 rho0))
+struct EOSNone {
+  static constexpr const char *name = "none";
+  template <class V> void each_coefficient(V &&) {}
+  void read(CoeffWords &) {}
+  double pressure(double, double) const { return 0.0; }
+  double energy(double, double) const { return 0.0; }
+  double bulk(double) const { return 0.0; }
+};
+
+using EOS = Choice<EOSLog, EOSLinear, EOSPolynomial, EOSNone>;
 
 }    // namespace TLSPH
 #endif

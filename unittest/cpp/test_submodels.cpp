@@ -17,7 +17,7 @@ using namespace TLSPH;
 TEST(SubModel, ChoosesByNameAndDispatchesToTheChosenModel)
 {
   EOS eos;
-  EXPECT_EQ(EOS::names(), "log, linear or polynomial");
+  EXPECT_EQ(EOS::names(), "log, linear, polynomial or none");
   EXPECT_TRUE(eos.is<EOSLog>());    // the first model is the default
   int seen = -1;
   EXPECT_TRUE(eos.choose("polynomial", [&](auto &m) { seen = EOS::index_of<std::decay_t<decltype(m)>>(); }));

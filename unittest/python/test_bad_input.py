@@ -158,7 +158,7 @@ CASES = [
     case("pc_keyword_twice", PAIR, dict(coeff=f"1 1 {STEEL} viscosity 0.6 0 viscosity 1.0 0"),
          ["'viscosity' is given twice"]),
     case("pc_eos_unknown", PAIR, dict(coeff=f"1 1 {STEEL} eos stiffened"),
-         ["eos 'stiffened' unknown; expected log, linear or polynomial"]),
+         ["eos 'stiffened' unknown; expected log, linear, polynomial or none"]),
     case("pc_eos_poly_too_few", PAIR, dict(coeff=f"1 1 {STEEL} eos polynomial 0 140 0"),
          ["missing value for eos polynomial c3"]),
     case("pc_eos_poly_c1_zero", PAIR, dict(coeff=f"1 1 {STEEL} eos polynomial 0 0 0 0"),

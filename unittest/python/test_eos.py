@@ -26,6 +26,7 @@ EOS = {
     # with an initial pressure
     "polynomial 0 175 0 0": (polynomial(0.0, 175.0, 0.0, 0.0), ""),
     "polynomial 0.1 175 300 1000": (polynomial(0.1, 175.0, 300.0, 1000.0), ""),
+    "none": (lambda J: 0.0 * J, ""),
 }
 
 
@@ -75,7 +76,7 @@ def test_the_polynomial_stiffness_at_rest_sets_the_time_step(tmp_path):
     G = 210.0 / (2.0 * 1.3)
     dt = {}
     for name, eos in (("log", "log"), ("c1=K", f"polynomial 0 {K!r} 0 0"),
-                      ("c1=4K", f"polynomial 0 {4 * K!r} 0 0")):
+                      ("c1=4K", f"polynomial 0 {4 * K!r} 0 0"), ("none", "none")):
         script = header(box="0 6 0 6 0 6", coeff=f"{STEEL} skr 2.01 eos {eos}") + """
 fix int all tlsph/integrate cfl 0.3
 thermo_style custom step dt
@@ -89,3 +90,5 @@ run 1
     assert dt["c1=K"] == pytest.approx(dt["log"], rel=1e-12)
     expect = np.sqrt((K + 4 * G / 3) / (4 * K + 4 * G / 3))
     assert dt["c1=4K"] / dt["log"] == pytest.approx(expect, rel=1e-9)
+    # no EOS: the shear wave speed's share only
+    assert dt["none"] / dt["log"] == pytest.approx(np.sqrt((K + 4 * G / 3) / (4 * G / 3)), rel=1e-9)

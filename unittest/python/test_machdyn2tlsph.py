@@ -239,7 +239,6 @@ def test_block_compression_machdyn_vs_translated(tmp_path):
 @pytest.mark.parametrize("card, why", [
     ("*EOS_SHOCK 5000 1.5 2.0", "no Mie-Grueneisen"),
     ("*EOS_LINEAR *FAILURE_ENERGY_RELEASE_RATE 0.1", "energy-release-rate"),
-    ("*EOS_NONE", "always has a pressure"),
 ])
 def test_untranslatable_card(tmp_path, card, why):
     src = BLOCK.replace("*EOS_LINEAR *END", card + " *END")
@@ -369,6 +368,7 @@ def test_dies_and_contact(tmp_path):
       "failure plastic_strain 0.5", "failure principal_stress 2.0",
       "failure principal_strain 0.4", "failure johnson_cook 0.05 0.1 -1.5 0.0 1.0",
       "tlsph/reset length 0.25"]),
+    ("smd/tlsph", "*STRENGTH_LINEAR_PLASTIC 0.5 0.002 *EOS_NONE", ["strength j2 0.5 0.002", "eos none"]),
 ])
 def test_cards_run_on_plugin(tmp_path, style, cards, expect):
     src = BLOCK.replace("pair_style      smd/tlsph", f"pair_style      {style}")
