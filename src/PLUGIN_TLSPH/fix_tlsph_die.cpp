@@ -97,7 +97,7 @@ FixTLSPHDie::FixTLSPHDie(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), motion(Motion::NONE), stroke(0.0), Ec(0.0), Hp(1.0),
     radius(0.0), damping(0.0), mu(0.0), mfactor(0.0), kshear(0.0), state(nullptr),
     surface_load(false), aspect(2.0), pair(nullptr),
-    peratom(nullptr), face_steps(0), vtp_every(0), ncontact(0.0), maxpen(0.0), work(0.0),
+    peratom(nullptr), out(nullptr), face_steps(0), vtp_every(0), ncontact(0.0), maxpen(0.0), work(0.0),
     econtact(0.0), estored(0.0), efriction(0.0), reduced(0), fill_reduced(0)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix tlsph/die", error);
@@ -132,6 +132,7 @@ FixTLSPHDie::~FixTLSPHDie()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(peratom);
+  memory->destroy(out);
 }
 
 /* ----------------------------------------------------------------------
@@ -669,6 +670,7 @@ void FixTLSPHDie::post_force(int /*vflag*/)
       for (int k = 0; k < 3; k++) atom->f[i][k] += fload[3 * i + k];
   }
   tally_contact_energy(keep);
+  for (int i = 0; i < atom->nlocal; i++) memcpy(out[i], peratom[i] + FX, NOUT * sizeof(double));
   // work the die does on the particles over the step (trapezoid in the force)
   for (int k = 0; k < 3; k++) {
     work += 0.5 * (fsum[k] + fsum_prev[k]) * step_disp[k];
@@ -782,17 +784,20 @@ void FixTLSPHDie::write_vtp()
 void FixTLSPHDie::grow_arrays(int nmax)
 {
   memory->grow(peratom, nmax, NCOL, "tlsph/die:peratom");
-  array_atom = peratom;
+  memory->grow(out, nmax, NOUT, "tlsph/die:out");
+  array_atom = out;
 }
 
 void FixTLSPHDie::copy_arrays(int i, int j, int /*delflag*/)
 {
   memcpy(peratom[j], peratom[i], NCOL * sizeof(double));
+  memcpy(out[j], out[i], NOUT * sizeof(double));
 }
 
 void FixTLSPHDie::set_arrays(int i)
 {
   for (int k = 0; k < NCOL; k++) peratom[i][k] = 0.0;
+  for (int k = 0; k < NOUT; k++) out[i][k] = 0.0;
 }
 
 int FixTLSPHDie::pack_exchange(int i, double *buf)

@@ -79,6 +79,8 @@ class FixTLSPHDie : public Fix {
 
   // per-atom and per-face data
   double **peratom;
+  double **out;    // the output columns (FX..FLAG) alone, contiguous with NOUT per row, as
+                   // LAMMPS's library and numpy interfaces read array_atom
   std::vector<double> face_fn, face_touched, face_pen;
   int face_steps;
 
