@@ -825,11 +825,14 @@ bool PairTLSPH::deformation(int i, Mat3 &F) const
 }
 
 // EOS pressure of particle i at det F = J since the last reset, from its total volume
-// ratio J V0 / V_init
+// ratio J V0 / V_init and the specific internal energy its plastic heating added,
+// cp (T - T_init)
 double PairTLSPH::pressure(int i, double J) const
 {
   const double *st = state->state[i];
-  return eos_pressure(mat[atom->type[i]], J * st[Col::VOL0] / st[Col::VOLINIT]);
+  const Material &m = mat[atom->type[i]];
+  const double e = m.heating.on() ? m.heating.cp * (st[Col::TEMP] - m.T_init) : 0.0;
+  return eos_pressure(m, J * st[Col::VOL0] / st[Col::VOLINIT], e);
 }
 
 // x_i + F_i d with F_i = sum_j x_ij (x) g_ij (Eq. 8): w_j = g_ij . d, w_i = 1 - sum_j w_j

@@ -72,7 +72,8 @@ struct Material {
   {
     G = E / (2.0 * (1.0 + nu));                        // Eq. 20
     K = E / (3.0 * (1.0 - 2.0 * nu));
-    const double Kv = eos.visit([&](const auto &e) { return e.bulk(K); });
+    const EOSInput at_rest{K, rho0, 1.0, 0.0};
+    const double Kv = eos.visit([&](const auto &e) { return e.bulk(at_rest); });
     c0 = std::sqrt((Kv + 4.0 * G / 3.0) / rho0);       // dilatational wave speed
   }
 };
@@ -84,16 +85,19 @@ inline Mat3 cauchy_stress(const Mat3 &R, const Mat3 &s, double p)
   return R * (s - p * Mat3::Identity()) * R.transpose();
 }
 
-// pressure (compression positive) from the volume ratio to the initial configuration
-inline double eos_pressure(const Material &m, double J)
+// pressure (compression positive) from the volume ratio J to the initial configuration and
+// the specific internal energy e that plastic heating added
+inline double eos_pressure(const Material &m, double J, double e)
 {
-  return m.eos.visit([&](const auto &e) { return e.pressure(m.K, J); });
+  const EOSInput in{m.K, m.rho0, J, e};
+  return m.eos.visit([&](const auto &model) { return model.pressure(in); });
 }
 
 // stored volumetric energy per initial volume, consistent with eos_pressure
 inline double eos_energy(const Material &m, double J)
 {
-  return m.eos.visit([&](const auto &e) { return e.energy(m.K, J); });
+  const EOSInput in{m.K, m.rho0, J, 0.0};
+  return m.eos.visit([&](const auto &model) { return model.energy(in); });
 }
 
 // the deviatoric update with the chosen strength model (Eq. 21-25, tlsph_strength.h);

@@ -17,7 +17,7 @@ using namespace TLSPH;
 TEST(SubModel, ChoosesByNameAndDispatchesToTheChosenModel)
 {
   EOS eos;
-  EXPECT_EQ(EOS::names(), "log, linear, polynomial or none");
+  EXPECT_EQ(EOS::names(), "log, linear, polynomial, none or shock");
   EXPECT_TRUE(eos.is<EOSLog>());    // the first model is the default
   int seen = -1;
   EXPECT_TRUE(eos.choose("polynomial", [&](auto &m) { seen = EOS::index_of<std::decay_t<decltype(m)>>(); }));
@@ -26,9 +26,10 @@ TEST(SubModel, ChoosesByNameAndDispatchesToTheChosenModel)
   EXPECT_FALSE(eos.choose("stiffened", [](auto &) {}));
   EXPECT_TRUE(eos.is<EOSPolynomial>());    // an unknown name leaves the choice
   eos.get<EOSPolynomial>().c1 = 3.0;
-  EXPECT_DOUBLE_EQ(eos.visit([](const auto &m) { return m.bulk(7.0); }), 3.0);
+  const EOSInput at_rest{7.0, 1.0, 1.0, 0.0};
+  EXPECT_DOUBLE_EQ(eos.visit([&](const auto &m) { return m.bulk(at_rest); }), 3.0);
   eos.kind = EOS::index_of<EOSLinear>();
-  EXPECT_DOUBLE_EQ(eos.visit([](const auto &m) { return m.bulk(7.0); }), 7.0);
+  EXPECT_DOUBLE_EQ(eos.visit([&](const auto &m) { return m.bulk(at_rest); }), 7.0);
 }
 
 TEST(SubModel, EveryCoefficientHasItsOwnName)
@@ -47,13 +48,16 @@ TEST(EOSModels, PressureIsMinusTheDerivativeOfTheStoredEnergy)
   const double K = 175.0;
   EOS eos;
   eos.get<EOSPolynomial>() = {0.1, 175.0, 300.0, 1000.0};
+  eos.get<EOSShock>() = {4.57, 1.49, 2.17};    // steel: c0 in mm/us, rho0 7.85 mg/mm^3
+  const double rho0 = 7.85;
+  auto at = [&](double J) { return EOSInput{K, rho0, J, 0.0}; };
   for (int kind = 0; kind < EOS::count; kind++) {
     eos.kind = kind;
-    EXPECT_NEAR(eos.visit([&](const auto &m) { return m.energy(K, 1.0); }), 0.0, 1e-15) << kind;
-    for (double J : {0.8, 0.95, 0.999, 1.001, 1.05, 1.3}) {
+    EXPECT_NEAR(eos.visit([&](const auto &m) { return m.energy(at(1.0)); }), 0.0, 1e-15) << kind;
+    for (double J : {0.8, 0.95, 0.99995, 0.999, 1.001, 1.00005, 1.05, 1.3}) {
       const double h = 1e-6;
-      const double dW = eos.visit([&](const auto &m) { return m.energy(K, J + h) - m.energy(K, J - h); });
-      const double p = eos.visit([&](const auto &m) { return m.pressure(K, J); });
+      const double dW = eos.visit([&](const auto &m) { return m.energy(at(J + h)) - m.energy(at(J - h)); });
+      const double p = eos.visit([&](const auto &m) { return m.pressure(at(J)); });
       EXPECT_NEAR(-dW / (2 * h), p, 1e-6 * (std::abs(p) + K)) << "kind " << kind << " J " << J;
     }
   }
@@ -63,8 +67,25 @@ TEST(EOSModels, PolynomialKeepsItsQuadraticTermToCompression)
 {
   const EOSPolynomial p{0.0, 100.0, 50.0, 0.0};
   const double Jc = 1.0 / 1.1, Je = 1.0 / 0.9;    // mu = 0.1 and -0.1
-  EXPECT_NEAR(p.pressure(0, Jc), 100.0 * 0.1 + 50.0 * 0.01, 1e-12);
-  EXPECT_NEAR(p.pressure(0, Je), -100.0 * 0.1, 1e-12);
+  EXPECT_NEAR(p.pressure({0, 0, Jc, 0}), 100.0 * 0.1 + 50.0 * 0.01, 1e-12);
+  EXPECT_NEAR(p.pressure({0, 0, Je, 0}), -100.0 * 0.1, 1e-12);
+}
+
+// the shock EOS on its Hugoniot: a shock of particle speed u_p has the speed U_s = c0 + s u_p
+// and compresses to eta = u_p / U_s; the Rankine-Hugoniot momentum jump is p = rho0 U_s u_p.
+// Heating adds Gamma rho e.
+TEST(EOSModels, ShockPressureIsTheHugoniotsAndGrowsWithInternalEnergy)
+{
+  const EOSShock eos{4.57, 1.49, 2.17};
+  const double rho0 = 7.85;
+  for (double up : {0.01, 0.1, 0.5, 1.0}) {
+    const double Us = 4.57 + 1.49 * up, eta = up / Us;
+    EXPECT_NEAR(eos.pressure({0.0, rho0, 1.0 - eta, 0.0}), rho0 * Us * up, 1e-12 * rho0 * Us * up)
+        << up;
+  }
+  const double J = 0.9, e = 0.3;
+  EXPECT_NEAR(eos.pressure({0.0, rho0, J, e}) - eos.pressure({0.0, rho0, J, 0.0}), 2.17 * rho0 / J * e,
+              1e-12);
 }
 
 // the return's plastic strain satisfies the consistency condition svm_trial - 3 G deps =

@@ -1,4 +1,5 @@
-"""EOS sub-models of pair tlsph against their formulas: a block compressed or stretched
+"""EOS sub-models of pair tlsph against their formulas (the shock EOS against the
+Rankine-Hugoniot jump of a linear U_s-u_p Hugoniot): a block compressed or stretched
 isotropically to a volume ratio J (an affine field, for which the corrected F is exact on
 every particle) has the pressure p(J) of its EOS on every particle, and the pair's
 energy is the volumetric energy -integral from 1 to J of p dJ' per initial volume,
@@ -19,6 +20,13 @@ def polynomial(c0, c1, c2, c3):
     return p
 
 
+def hugoniot(c0, s, eta):
+    # Rankine-Hugoniot: a shock of particle speed u_p moves at U_s = c0 + s u_p and
+    # compresses to eta = u_p / U_s; the pressure jump is rho0 U_s u_p
+    up = eta * c0 / (1.0 - s * eta)
+    return 7.7e-6 * (c0 + s * up) * up
+
+
 EOS = {
     "log": (lambda J: -K * np.log(J), ""),
     "linear": (lambda J: K * (1.0 - J), ""),
@@ -27,6 +35,8 @@ EOS = {
     "polynomial 0 175 0 0": (polynomial(0.0, 175.0, 0.0, 0.0), ""),
     "polynomial 0.1 175 300 1000": (polynomial(0.1, 175.0, 300.0, 1000.0), ""),
     "none": (lambda J: 0.0 * J, ""),
+    # steel's shock Hugoniot (c0 4570 m/s, s 1.49; Gamma acts only with heating)
+    "shock 4570 1.49 2.17": (lambda J: hugoniot(4570.0, 1.49, 1.0 - J), ""),
 }
 
 

@@ -237,7 +237,6 @@ def test_block_compression_machdyn_vs_translated(tmp_path):
 # 3. refusals
 
 @pytest.mark.parametrize("card, why", [
-    ("*EOS_SHOCK 5000 1.5 2.0", "no Mie-Grueneisen"),
     ("*EOS_LINEAR *FAILURE_ENERGY_RELEASE_RATE 0.1", "energy-release-rate"),
 ])
 def test_untranslatable_card(tmp_path, card, why):
@@ -267,7 +266,7 @@ def test_untranslatable_commands(tmp_path):
 def test_help():
     p = subprocess.run([sys.executable, str(TOOL), "--help"], capture_output=True, text=True)
     assert p.returncode == 0
-    assert "machdyn2tlsph" in p.stdout and "-o OUTPUT" in p.stdout and "*EOS_SHOCK" in p.stdout
+    assert "machdyn2tlsph" in p.stdout and "-o OUTPUT" in p.stdout and "*FAILURE_ENERGY_RELEASE_RATE" in p.stdout
 
 
 # ---------------------------------------------------------------------------------------
@@ -369,6 +368,8 @@ def test_dies_and_contact(tmp_path):
       "failure principal_strain 0.4", "failure johnson_cook 0.05 0.1 -1.5 0.0 1.0",
       "tlsph/reset length 0.25"]),
     ("smd/tlsph", "*STRENGTH_LINEAR_PLASTIC 0.5 0.002 *EOS_NONE", ["strength j2 0.5 0.002", "eos none"]),
+    ("smd/tlsph", "*STRENGTH_LINEAR_PLASTIC 0.5 0.002 *EOS_SHOCK 4570 1.49 2.17",
+     ["strength j2 0.5 0.002", "eos shock 4570 1.49 2.17"]),
 ])
 def test_cards_run_on_plugin(tmp_path, style, cards, expect):
     src = BLOCK.replace("pair_style      smd/tlsph", f"pair_style      {style}")
