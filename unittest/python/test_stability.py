@@ -286,12 +286,15 @@ def test_forging_full_stroke(name):
     assert s["dissipation_share"] < 0.05, s["dissipation_share"]
     if name == "pipe":
         # against forming theory: the punch force holds a plateau over the second half of
-        # the stroke within 10 % of the backward-extrusion estimate (measured -6.6 to
-        # -5.5 %), and the extruded wall is free above the working zone (its radial
+        # the stroke within 10 % of the empirical backward-extrusion estimate (measured
+        # -6.6 to -5.5 %) and within 5 % of the axisymmetric finite-element solution
+        # (bench/extrusion_reference.py; measured +0.4 to +1.7 %), and the extruded wall is
+        # free above the working zone (its radial
         # pressure 4-20 mm above the punch face below a fifth of the flow stress;
         # measured 0.011-0.065 GPa) with the shank behind the punch's land untouched
         th, dl = s["against_theory"], s["die_loads"]
         assert all(abs(r - 1) < 0.10 for r in th["second_half_over_estimate"]), th
+        assert all(abs(r - 1) < 0.05 for r in th["second_half_over_finite_element"]), th
         above = [p for band, p in dl["wall_radial_pressure_GPa_by_height_above_punch_face_mm"].items()
                  if band != "0-4"]
         assert len(above) >= 3 and max(above) < 0.2 * 0.5, dl

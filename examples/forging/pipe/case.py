@@ -24,6 +24,9 @@ KE/IE is measured as in doc/forging.md: the maximum of kinetic over internal (el
 plastic) energy over the force-stroke rows from 5 % of the stroke after the press first
 touches the billet to the end (summary.json `ke_ie_max_after_contact`).
 """
+import json
+from pathlib import Path
+
 import numpy as np
 
 import forging as fg
@@ -171,14 +174,25 @@ def force_estimate_kN():
     return MATERIAL["sigma_y"] * (1.15 + 3.45 * np.log(a0 / (a0 - ap))) * ap
 
 
+def force_fe_kN():
+    """Steady punch force from the axisymmetric rigid-plastic finite-element solution of
+    this backward extrusion (bench/extrusion_reference.py: Coulomb friction 0.1, the land,
+    a sharp punch corner, 10 mm of material under the punch; 248.6 kN)."""
+    ref = json.loads((Path(__file__).resolve().parents[3] / "bench" /
+                      "extrusion_reference.json").read_text())
+    return next(r["F_punch_kN"] for r in ref["final_table"] if r["friction"] == "mu=0.1" and r["L"] == 10)
+
+
 def against_theory(d, l0):
-    """The punch force's median over each tenth of the stroke over the estimate; the
-    second half is where backward extrusion holds its plateau."""
+    """The punch force's median over each tenth of the stroke over the empirical estimate
+    and over the finite-element solution; the second half is where backward extrusion
+    holds its plateau."""
     s = d["stroke_mm"] / vars_for(l0)["stroke"]
-    est = force_estimate_kN()
+    est, fe = force_estimate_kN(), force_fe_kN()
     tenths = [float(np.median(np.abs(d["force_kN"][(s >= k / 10) & (s < (k + 1) / 10 + 1e-9)])))
               for k in range(10)]
-    return dict(estimate_kN=round(float(est), 1),
+    return dict(estimate_kN=round(float(est), 1), finite_element_kN=round(float(fe), 1),
                 force_by_tenth_kN=[round(f, 1) for f in tenths],
-                second_half_over_estimate=[round(f / est, 4) for f in tenths[5:]])
+                second_half_over_estimate=[round(f / est, 4) for f in tenths[5:]],
+                second_half_over_finite_element=[round(f / fe, 4) for f in tenths[5:]])
 
