@@ -36,17 +36,8 @@ from conftest import ROOT, lmp, read_dump, read_print
 TOOL = ROOT / "tools" / "machdyn2tlsph"
 
 
-def debian_src():
-    """The unpacked Debian LAMMPS source tree (tools/setup-hosts.sh writes its path)."""
-    if os.environ.get("DEBIAN_SRC"):
-        return Path(os.environ["DEBIAN_SRC"])
-    cache = Path(os.environ.get("TLSPH_CACHE", Path.home() / ".cache" / "tlsph"))
-    env = cache / "hosts-source.env"
-    if env.is_file():
-        for line in env.read_text().splitlines():
-            if line.startswith("DEBIAN_SRC="):
-                return Path(line.split("=", 1)[1].strip())
-    return cache / "debian-src" / "lammps-4Feb2025"
+sys.path.insert(0, str(ROOT / "examples" / "machdyn-examples"))
+from compare import debian_src  # noqa: E402  (the unpacked Debian LAMMPS source tree)
 
 
 def translate(src, tmp_path, *args, check=True):
