@@ -23,7 +23,6 @@
    upper die moves as MACHDYN's would and the billet loads both dies. (MACHDYN's moving
    STL die does not load a billet, doc/machdyn-forging.md, so there is nothing to compare.)
 """
-import os
 import subprocess
 import sys
 from pathlib import Path
