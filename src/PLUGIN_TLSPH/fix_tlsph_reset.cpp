@@ -113,15 +113,21 @@ void FixTLSPHReset::reset_bodies(const std::vector<int> &tripped)
   const int nlocal = atom->nlocal;
   double **st = state->state;
   std::vector<char> only(atom->nmax, 0);
-  bigint count = 0;
+  bigint count = 0, lost = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || !(atom->mask[i] & state->groupbit)) continue;
     if (!tripped[scope_all ? 0 : pair->body_of(i)]) continue;
     only[i] = 1;
     count++;
     Mat3 F, R, U;
-    if (state->npartner[i] == 0 || !pair->deformation(i, F) || !polar_decomposition(F, R, U))
-      continue;    // an inverted particle restarts from where it is, with its history
+    if (state->npartner[i] == 0) continue;
+    if (!pair->deformation(i, F) || !polar_decomposition(F, R, U)) {
+      // an inverted particle restarts from where it is, with its history; the deformation
+      // since the last reset is lost from its cumulative F, which is flagged
+      if (st[i][Col::FTOT_LOST] == 0.0) lost++;
+      st[i][Col::FTOT_LOST] = 1.0;
+      continue;
+    }
     mat_to9(F * mat_from9(&st[i][Col::FTOT]), &st[i][Col::FTOT]);
     sym_to6(F * sym_from6(&st[i][Col::SHAPE]) * F.transpose(), &st[i][Col::SHAPE]);
     sym_to6(R * sym_from6(&st[i][Col::SDEV]) * R.transpose(), &st[i][Col::SDEV]);
@@ -130,6 +136,15 @@ void FixTLSPHReset::reset_bodies(const std::vector<int> &tripped)
   }
   pair->build_partners(&only);
   MPI_Allreduce(&count, &last_count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  bigint lost_all = 0;
+  MPI_Allreduce(&lost, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (lost_all > 0 && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix tlsph/reset step {}: {} particles with a non-invertible F (det F <= 0) "
+                   "at this reset: their cumulative F (and so compute tlsph/strain total) no "
+                   "longer holds the deformation since the previous reset; compute "
+                   "tlsph/history ftot_lost marks them",
+                   update->ntimestep, lost_all);
   nresets++;
   last_step = update->ntimestep;
 }

@@ -38,7 +38,9 @@ class FixTLSPHState : public Fix {
     FAILED = 37,      // 1 once a failure criterion of the particle is met (tlsph_failure.h):
                       // its bonds separate from the next step on
     DAMAGE = 38,      // Johnson-Cook damage, the sum of d(eps_p) / eps_f (failure johnson_cook)
-    NSTATE = 39
+    FTOT_LOST = 39,   // 1 once a reset found the particle's F not invertible (det F <= 0): its
+                      // FTOT was not updated, so its cumulative strain is no longer valid
+    NSTATE = 40
   };
   // the columns by name (compute tlsph/history): a sub-model's history is appended here
   // with a name, so that its column numbers and the documented ones never move
@@ -55,7 +57,7 @@ class FixTLSPHState : public Fix {
       {"broken_bonds", NBROKEN, 1}, {"hourglass_force", HGPREV, 3},
       {"phi0", PHI0, 1},       {"consistency", CROWD, 1},
       {"cell", SHAPE, 6},     {"failed", FAILED, 1},
-      {"damage", DAMAGE, 1}};
+      {"damage", DAMAGE, 1},  {"ftot_lost", FTOT_LOST, 1}};
   // per-bond constant data, NBOND doubles per partner
   enum BondColumn {
     B_WL = 0,    // partner volume times kernel value over the reference length, V_j W(|X_ij|) / |X_ij|

@@ -268,10 +268,11 @@ def test_upsetting_energy_and_speed_continuous_at_resets(tmp_path):
 
 def test_history_by_name_is_the_state_fix_columns(tmp_path):
     # compute tlsph/history gives fix tlsph/state's columns by name: every name, in the
-    # table's order, is the whole per-atom array of the fix (39 columns) after a shear
+    # table's order, is the whole per-atom array of the fix (40 columns) after a shear
     # with plastic flow and resets; a subset comes in the order it is given
     names = ("x0 vol0 volinit sdev plastic_strain plastic_strain_rate partners ftot resets "
-             "temperature broken_bonds hourglass_force phi0 consistency cell failed damage")
+             "temperature broken_bonds hourglass_force phi0 consistency cell failed damage "
+             "ftot_lost")
     steps, dt = 400, 1e-5
     motion = f"variable rate equal {2.0 / (steps * dt)}\n" + SHEAR
     extra = (f"compute h all tlsph/history {names}\n"
@@ -282,8 +283,28 @@ def test_history_by_name_is_the_state_fix_columns(tmp_path):
                coeff=J2 + " hourglass 1", pair_args="cut_factor 2")
     d = read_dump(tmp_path / "hist.dump")
     assert d["f_state[24]"].max() >= 2 and d["f_state[12]"].max() > 0.5    # resets, flow
-    for k in range(1, 40):
+    for k in range(1, 41):
         assert np.array_equal(d[f"c_h[{k}]"], d[f"f_state[{k}]"]), k
-    assert "f_state[40]" not in d    # the names cover every column
+    assert "f_state[41]" not in d    # the names cover every column
     assert np.array_equal(d["c_hs[1]"], d["f_state[24]"])
     assert np.array_equal(d["c_hs[2]"], d["f_state[12]"])
+
+
+def test_particles_whose_F_is_not_invertible_at_a_reset_are_flagged(tmp_path):
+    # simple shear to gamma 4 with cut_factor 2: at the acute edges of the sheared block
+    # particles lose their neighbourhood and reach a reset with det F <= 0, so the
+    # deformation since the last reset cannot enter their cumulative F. They are marked
+    # (ftot_lost; measured 14 of 343, each with det F_total 0 at the end), the others keep
+    # a cumulative F with det F_total 1 (isochoric shear)
+    steps, dt, gamma = 800, 1e-5, 4.0
+    motion = f"variable rate equal {gamma / (steps * dt)}\n" + SHEAR
+    extra = ("compute h all tlsph/history ftot_lost\n"
+             f"dump h all custom {steps} h.dump id c_h c_F[10]\n")
+    run_affine(tmp_path, motion, steps, dt, "fix reset all tlsph/reset up 0.3", extra,
+               pair_args="cut_factor 2")
+    d = read_dump(tmp_path / "h.dump")
+    lost = d["c_h"] > 0
+    assert 0 < lost.sum() < 0.1 * len(lost), lost.sum()
+    assert np.all(d["c_F[10]"][lost] < 1e-6), d["c_F[10]"][lost]
+    fine = d["c_F[10]"] > 1e-6
+    assert fine.sum() > 0.8 * len(lost) and np.abs(d["c_F[10]"][fine] - 1).max() < 0.02
