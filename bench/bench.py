@@ -24,7 +24,22 @@ memory allocation" line; bytes per particle are the marginal memory between the 
 the large block on 1 rank. Each host's runs use a copy of its plugin binary taken at the
 start (OUT/HOST/plugin/), so a rebuild meanwhile does not mix versions.
 
+Time to solution (summary.json `time_to_solution`, after the speed cases of the first host):
+each code at a ladder of its own time-step safety factor (plugin `fix tlsph/integrate cfl`,
+MACHDYN `fix smd/adjust_dt`: 0.1, 0.2, 0.3, 0.45, 0.6, 0.9) on accuracy.py's scenes with the
+paper's settings (q1 0.6, Hg 10; MACHDYN matched as accuracy.py's baseline runs): the bar
+(period error |T / T_exact - 1| <= 1e-3) and the frictionless upsetting (force error <= 5 %,
+plugin only: MACHDYN's moving STL die does not load the billet, doc/machdyn-forging.md). Per
+code the largest factor that meets the target and its CPU time (user + system of the LAMMPS
+process), and MACHDYN CPU / plugin CPU at equal accuracy. With --forging also the quick
+seamless pipe (examples/forging/run_case.py pipe --res quick --stop 50 -np 2) at cfl 0.3 (the
+default) and 0.6, plugin only: wall and CPU time on 2 ranks and the peak punch force of each
+(a few minutes per run).
+
   bench.py [--hosts pypi,debian] [--reps 3] [--out build/bench]   measure, write summary.json
+           [--no-tts] [--forging] [--tts-reps N]
+  bench.py --tts-only [--forging] [--plugin SO]   only the time to solution, merged into the
+                                                  existing summary.json
   bench.py --write-doc [--out build/bench]    (re)write doc/performance.md from summary.json
 """
 import argparse
@@ -554,6 +569,8 @@ def write_doc(summary, path):
                      + ", ".join(f"{c:.0f}%" for c in v["cpu_percent"]))
             L.append(v["command"].replace(str(ROOT), "$REPO"))
         L.append("```\n")
+    if summary.get("time_to_solution"):
+        L += tts_doc(summary["time_to_solution"])
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     Path(path).write_text("\n".join(L))
 
@@ -618,6 +635,408 @@ def instruction_counts(host, outdir, steps=100):
     return res
 
 
+# ---------------------------------------------------------------- time to solution
+
+# each code's own time-step safety factor: plugin fix tlsph/integrate cfl, MACHDYN
+# fix smd/adjust_dt (it multiplies MACHDYN's own stability estimate: equal factors are not
+# equal steps)
+TTS_FACTORS = [0.1, 0.2, 0.3, 0.45, 0.6, 0.9]
+# the accuracy target of each scene (accuracy.py's scenes and error measures)
+TTS_TARGETS = {"bar": 1e-3, "upset": 0.05}
+TTS_WHY_NOT_MACHDYN = {
+    "upset": "MACHDYN's moving STL die (fix smd/wall_surface + smd/move_tri_surf) does not "
+             "load the billet (doc/machdyn-forging.md): no force to score",
+}
+# plugin variants run besides the paper's settings (name: (changes, why)): at the paper's
+# settings the upsetting force error stays above 5 % at every factor (the viscous overstress
+# of q1 0.6 at the sped-up press and the first particle layer at each die,
+# doc/accuracy-cost.md); with the dies' load at the particles' surface points (accuracy.py's
+# surf=1: fix tlsph/die surface yes, as the forging examples' default method) the same q1 0.6,
+# Hg 10 meet it
+TTS_VARIANTS = {"upset": {"surf=1": (dict(surf=1), "q1 0.6, Hg 10, the dies' load at the "
+                                     "particles' surface points: fix tlsph/die surface yes")}}
+# the forging scene: the quick seamless pipe to 50 % of its stroke, plugin only
+TTS_FORGING = dict(case="pipe", res="quick", stop=50.0, ranks=2, factors=[0.3, 0.6])
+
+
+def _tts_ladder(acc, scene, code, host, outdir, build, factors, reps, extra=None, prefix=""):
+    """One code's ladder of time-step factors on an accuracy.py scene: error, CPU s of the
+    LAMMPS process (minimum over reps), pass/fail against the scene's target."""
+    target = TTS_TARGETS[scene.name]
+    ladder = []
+    for f in factors:
+        p = dict(scene.base, **(extra or {}), cfl=f)
+        label = f"{prefix}cfl={f}"
+        recs = [acc.run_one(scene, code, label, p, host, outdir, build)
+                for _ in range(reps)]
+        r = recs[0]
+        item = dict(factor=f, error=r.get("error"), signed=r.get("signed"),
+                    cpu_s=min(x["cpu_s"] for x in recs), cpu_s_all=[x["cpu_s"] for x in recs],
+                    wall_s=min(x["wall_s"] for x in recs), steps=r.get("steps"),
+                    particles=r.get("atoms"), failed=r.get("failed"),
+                    run_dir=str(outdir / "runs" / acc.key_of(scene.name, code, label)))
+        item["pass"] = bool(item["error"] is not None and item["error"] <= target)
+        ladder.append(item)
+        e = "failed: " + str(item["failed"]) if item["error"] is None else f"error {item['error']:.3g}"
+        print(f"  tts {scene.name:5s} {code:7s} {prefix}factor {f:<4g}: {e}, CPU {item['cpu_s']:.2f} s"
+              f" -> {'pass' if item['pass'] else 'FAIL'}", flush=True)
+    good = [it for it in ladder if it["pass"]]
+    chosen = max(good, key=lambda it: it["factor"]) if good else None
+    cheapest = min(good, key=lambda it: it["cpu_s"]) if good else None
+    return dict(factor_keyword="cfl (fix tlsph/integrate)" if code == "plugin"
+                else "smd/adjust_dt", ladder=ladder, changes=extra or {},
+                chosen=None if chosen is None else
+                dict(factor=chosen["factor"], error=chosen["error"], cpu_s=chosen["cpu_s"]),
+                cheapest_passing=None if cheapest is None else
+                dict(factor=cheapest["factor"], error=cheapest["error"], cpu_s=cheapest["cpu_s"]))
+
+
+def _cpu_use(rundir):
+    """LAMMPS's "% CPU use" of the (last) run loop in rundir/log.lammps, or None."""
+    log = Path(rundir) / "log.lammps"
+    m = re.findall(r"(\S+)% CPU use with", log.read_text()) if log.exists() else []
+    return float(m[-1]) if m else None
+
+
+def _tts_forging(host, outdir, build):
+    """The quick pipe (examples/forging/run_case.py pipe --res quick --stop 50 -np 2) at each
+    factor of TTS_FORGING: wall and CPU time (user + system of the LAMMPS processes, both
+    ranks), peak punch force, and the force difference against the first factor."""
+    import resource
+    import numpy as np
+    sys.path.insert(0, str(ROOT / "examples" / "forging"))
+    import forging as fg
+    import run_case
+    cfg = TTS_FORGING
+    case = run_case.load_case(cfg["case"])
+    runs, curves = [], {}
+    for f in cfg["factors"]:
+        rundir = outdir / "tts" / f"forging_{cfg['case']}" / f"cfl={f}"
+        print(f"  tts forging {cfg['case']} cfl {f} ({cfg['ranks']} ranks, to "
+              f"{cfg['stop']:g} % of the stroke) ...", flush=True)
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        old = os.environ.get("TLSPH_BUILD_DIR")
+        os.environ["TLSPH_BUILD_DIR"] = str(build)
+        failed = None
+        try:
+            info = run_case.run(case, cfg["res"], host, cfg["ranks"], rundir, stop=cfg["stop"],
+                                quiet=True, over={"cfl": f})
+        except SystemExit as exc:
+            failed, info = str(exc)[:200], {}
+        finally:
+            if old is None:
+                del os.environ["TLSPH_BUILD_DIR"]
+            else:
+                os.environ["TLSPH_BUILD_DIR"] = old
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        rec = dict(factor=f, failed=failed, wall_s=info.get("wall_time_s"),
+                   wall_s_with_dies=time.perf_counter() - t0,
+                   cpu_s=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
+                   run_dir=str(rundir),
+                   command=(f"{sys.executable} examples/forging/run_case.py {cfg['case']} --res "
+                            f"{cfg['res']} --stop {cfg['stop']:g} -np {cfg['ranks']} "
+                            f"--host {host} --var cfl={f} --out {rundir}"))
+        if not failed:
+            facts = run_case.log_facts(rundir)
+            d = fg.read_csv(rundir / "force_stroke.csv")
+            curves[f] = d
+            rec.update(particles=facts["particles"], steps=facts["steps"],
+                       loop_s=facts["loop_time_s"], cpu_use_percent=_cpu_use(rundir),
+                       stroke_mm=float(d["stroke_mm"].max()),
+                       peak_force_kN=float(np.max(np.abs(d["force_kN"]))),
+                       method=info.get("method"))
+            print(f"    wall {rec['wall_s']:.0f} s, CPU {rec['cpu_s']:.0f} s, {rec['steps']} "
+                  f"steps, peak force {rec['peak_force_kN']:.1f} kN", flush=True)
+        runs.append(rec)
+    out = dict(case=cfg["case"], res=cfg["res"], stop_pct=cfg["stop"], ranks=cfg["ranks"],
+               code="plugin", runs=runs, time_to_solution_ratio=None,
+               machdyn="MACHDYN not run: its moving STL dies do not load a billet, "
+                       "doc/machdyn-forging.md")
+    ref, alt = (runs[0], runs[-1]) if len(runs) > 1 else (None, None)
+    if ref and not ref["failed"] and not alt["failed"]:
+        out["peak_force_difference_percent"] = 100.0 * (alt["peak_force_kN"] /
+                                                        ref["peak_force_kN"] - 1.0)
+        # the force curves compared as a press log shows them: mean force over 0.25 mm
+        a, b = curves[ref["factor"]], curves[alt["factor"]]
+        s_end = min(a["stroke_mm"].max(), b["stroke_mm"].max())
+        edges = np.arange(0.0, s_end + 1e-9, 0.25)
+
+        def binned(d):
+            s, fz = d["stroke_mm"], np.abs(d["force_kN"])
+            return np.array([fz[(s >= lo) & (s < hi)].mean() if ((s >= lo) & (s < hi)).any()
+                             else np.nan for lo, hi in zip(edges[:-1], edges[1:])])
+        fa, fb = binned(a), binned(b)
+        ok = np.isfinite(fa) & np.isfinite(fb)
+        if ok.any():
+            diff = (fb[ok] - fa[ok]) / np.nanmax(fa)
+            out["curve_difference_percent_of_peak"] = float(100.0 * np.abs(diff).max())
+        out["cpu_ratio"] = ref["cpu_s"] / alt["cpu_s"]
+        out["wall_ratio"] = ref["wall_s"] / alt["wall_s"]
+        out["compared"] = f"cfl {alt['factor']} against cfl {ref['factor']} (the default)"
+    return out
+
+
+def time_to_solution(host, outdir, plugin, reps=1, forging=False, factors=None):
+    """Time to solution: each code at a ladder of its own time-step factor on accuracy.py's
+    bar and upset scenes (the paper's settings q1 0.6, Hg 10; MACHDYN with the matching
+    settings, as accuracy.py's baseline runs); the largest factor that meets the scene's
+    target, its CPU time, and MACHDYN CPU / plugin CPU at equal accuracy. With forging, the
+    quick pipe at cfl 0.3 and 0.6 (plugin only)."""
+    sys.path.insert(0, str(ROOT / "bench"))
+    import accuracy as acc
+    factors = factors or TTS_FACTORS
+    tdir = outdir / "tts"
+    build = tdir / "plugin"
+    build.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(plugin, build / "tlsphplugin.so")
+    load0 = os.getloadavg()[0]
+    t0 = time.perf_counter()
+    res = dict(date=datetime.datetime.now().isoformat(timespec="seconds"), host=host,
+               plugin=str(plugin), factors=factors, reps=reps,
+               cpu_time="user + system CPU s of the LAMMPS process (accuracy.py's wait4), "
+                        f"minimum over {reps} run(s)",
+               chosen="the largest factor whose result meets the target", scenes={})
+    for name in ("bar", "upset"):
+        scene = acc.SCENES[name]
+        sc = dict(target=TTS_TARGETS[name], error=scene.error_label, answer=scene.answer,
+                  settings={k: v for k, v in scene.base.items() if k != "cfl"}, codes={})
+        for code in ("plugin", "machdyn"):
+            if code in scene.codes:
+                sc["codes"][code] = _tts_ladder(acc, scene, code, host, tdir, build,
+                                                factors, reps)
+            else:
+                sc["codes"][code] = dict(not_run=TTS_WHY_NOT_MACHDYN.get(name, "no input"))
+        for vname, (change, why) in TTS_VARIANTS.get(name, {}).items():
+            sc.setdefault("variants", {})[vname] = dict(
+                _tts_ladder(acc, scene, "plugin", host, tdir, build, factors, reps,
+                            extra=change, prefix=vname + " "), why=why)
+        cp, cm = (sc["codes"][c].get("chosen") for c in ("plugin", "machdyn"))
+        sc["time_to_solution_ratio"] = cm["cpu_s"] / cp["cpu_s"] if cp and cm else None
+        res["scenes"][name] = sc
+    res["loadavg_1min_before_after"] = [load0, os.getloadavg()[0]]
+    if forging:
+        f0 = os.getloadavg()[0]
+        fo = _tts_forging(host, outdir, build)
+        fo["loadavg_1min_before_after"] = [f0, os.getloadavg()[0]]
+        fo["date"] = datetime.datetime.now().isoformat(timespec="seconds")
+        res["scenes"]["forging_pipe"] = fo
+    res["wall_s"] = time.perf_counter() - t0
+    return res
+
+
+def fmt_tts(t):
+    lines = [f"time to solution (host {t['host']}, CPU s of the LAMMPS process):"]
+    for name, sc in t["scenes"].items():
+        if name == "forging_pipe":
+            for r in sc["runs"]:
+                lines.append(f"  forging pipe cfl {r['factor']}: " + (
+                    f"failed {r['failed']}" if r["failed"] else
+                    f"wall {r['wall_s']:.0f} s, CPU {r['cpu_s']:.0f} s, "
+                    f"peak force {r['peak_force_kN']:.1f} kN"))
+            if "peak_force_difference_percent" in sc:
+                lines.append(f"  forging pipe {sc['compared']}: peak force "
+                             f"{sc['peak_force_difference_percent']:+.2f} %, CPU x "
+                             f"{1 / sc['cpu_ratio']:.2f}")
+            continue
+        for code, c in sc["codes"].items():
+            if "not_run" in c:
+                lines.append(f"  {name:5s} {code:7s} not run: {c['not_run']}")
+                continue
+            ch = c["chosen"]
+            lines.append(f"  {name:5s} {code:7s} target {sc['target']:g}: " + (
+                "no factor meets it" if ch is None else
+                f"largest factor {ch['factor']:g} (error {ch['error']:.3g}, "
+                f"CPU {ch['cpu_s']:.2f} s)"))
+        for vname, c in sc.get("variants", {}).items():
+            ch = c["chosen"]
+            lines.append(f"  {name:5s} plugin {vname} target {sc['target']:g}: " + (
+                "no factor meets it" if ch is None else
+                f"largest factor {ch['factor']:g} (error {ch['error']:.3g}, "
+                f"CPU {ch['cpu_s']:.2f} s)"))
+        r = sc["time_to_solution_ratio"]
+        lines.append(f"  {name:5s} MACHDYN CPU / plugin CPU at equal accuracy: "
+                     + ("-" if r is None else f"{r:.2f}"))
+    return "\n".join(lines)
+
+
+def fmt_pct(v):
+    return "-" if v is None else f"{100 * v:.1f} %"
+
+
+def tts_doc(t):
+    """The time-to-solution section of doc/performance.md."""
+    L = ["## Time to solution at equal accuracy\n"]
+    L.append(f"Measured {t['date']} on host {t['host']} by `bench/bench.py` (`make bench`; "
+             "`bench.py --tts-only [--forging]` reruns only this part and merges it into "
+             "`build/bench/summary.json`). A code's speed per step says little if it needs more "
+             "steps: here each code runs accuracy.py's scenes ([accuracy-cost.md]"
+             "(accuracy-cost.md)) at a ladder of its own time-step safety factor (plugin: "
+             "`fix tlsph/integrate cfl`; MACHDYN: `fix smd/adjust_dt`, which multiplies "
+             "MACHDYN's own stability estimate, so equal factors are not equal steps), with the "
+             "paper's settings (q1 0.6, Hg 10, skr 2.01; MACHDYN with the same q1, Hg and "
+             "support, as accuracy.py's baseline runs), and the table takes the **largest "
+             "factor whose result meets the target** and its CPU time (user + system of the "
+             f"LAMMPS process, minimum of {t['reps']} run(s), 1 rank). 1-minute load average "
+             f"before / after: {t['loadavg_1min_before_after'][0]:.2f} / "
+             f"{t['loadavg_1min_before_after'][1]:.2f} on "
+             f"{os.cpu_count()} cores (CPU time counts only what the run used, but a loaded "
+             "machine still slows it through shared caches).\n")
+    L.append("| scene | target | plugin: factor | error | steps | CPU s | MACHDYN: factor | "
+             "error | steps | CPU s | MACHDYN CPU / plugin CPU |")
+    L.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    words = []
+
+    def rows():    # (scene, row label, plugin ladder, MACHDYN ladder, ratio)
+        for name in ("bar", "upset"):
+            sc = t["scenes"].get(name)
+            if not sc:
+                continue
+            yield name, name, sc["codes"]["plugin"], sc["codes"]["machdyn"], \
+                sc["time_to_solution_ratio"]
+            for vname, v in sc.get("variants", {}).items():
+                yield name, f"{name}, {vname}: {v['why']}", v, None, None
+
+    def cell(c):
+        if c is None:
+            return "see above | | | "
+        if "not_run" in c:
+            return "not run | | | "
+        if c["chosen"] is None:
+            return "none passes | | | "
+        ch = c["chosen"]
+        st = next(it["steps"] for it in c["ladder"] if it["factor"] == ch["factor"])
+        return f"{ch['factor']:g} | {ch['error']:.3g} | {st} | {ch['cpu_s']:.2f}"
+    for name, label, cp, cm, r in rows():
+        sc = t["scenes"][name]
+        tgt = ("period error <= " if name == "bar" else "force error <= ") + f"{sc['target']:g}"
+        L.append(f"| {label} | {tgt} | {cell(cp)} | {cell(cm)} | "
+                 f"{'-' if r is None else f'{r:.1f}'} |")
+    L.append("")
+    L.append("Every run of the ladders (error; CPU s; pass or FAIL against the target):\n")
+    fac = t["factors"]
+    L.append("| scene | code | " + " | ".join(f"{f:g}" for f in fac) + " |")
+    L.append("|---|---|" + "---:|" * len(fac))
+    fails = []
+    for name, label, cp, cm, r in rows():
+        for code, c in (("plugin", cp), ("machdyn", cm)):
+            if c is None:
+                continue
+            tag = code if label == name else f"{code} {label.split(':')[0].split(', ')[1]}"
+            if "not_run" in c:
+                L.append(f"| {name} | {tag} | " + f"not run: {c['not_run']} |"
+                         + " |" * (len(fac) - 1))
+                continue
+            cells = []
+            for it in c["ladder"]:
+                if it["error"] is None:
+                    why = "no period" if "measurement" in str(it["failed"]) else "error stop"
+                    cells.append(f"failed ({why}); {it['cpu_s']:.2f}")
+                    fails.append(f"{name} {tag} {it['factor']:g}: {it['failed']}")
+                else:
+                    cells.append(f"{it['error']:.3g}; {it['cpu_s']:.2f}; "
+                                 f"{'pass' if it['pass'] else 'FAIL'}")
+            L.append(f"| {name} | {tag} | " + " | ".join(cells) + " |")
+    L.append("")
+    if fails:
+        L.append("Failed runs: " + "; ".join(f"`{f}`" for f in fails) + ".\n")
+    fp = t["scenes"].get("forging_pipe")
+    if fp:
+        L.append(f"Forging: the quick seamless pipe (`examples/forging/run_case.py "
+                 f"{fp['case']} --res {fp['res']} --stop {fp['stop_pct']:g} -np "
+                 f"{fp['ranks']} --var cfl=F`, the case's default method "
+                 f"`{fp['runs'][0].get('method')}`) to "
+                 f"{fp['stop_pct']:g} % of its stroke, plugin only ({fp['machdyn']}). Wall "
+                 f"time is LAMMPS's, CPU time is user + system of the LAMMPS processes of both "
+                 f"ranks, CPU use is LAMMPS's `% CPU use` of the loop per rank (below 100 % "
+                 f"where other jobs had the cores); 1-minute load average before / after: "
+                 f"{fp['loadavg_1min_before_after'][0]:.2f} / "
+                 f"{fp['loadavg_1min_before_after'][1]:.2f} (measured {fp['date']}).\n")
+        L.append("| cfl | particles | steps | stroke [mm] | wall s | CPU s (2 ranks) | "
+                 "CPU use per rank | peak punch force [kN] |")
+        L.append("|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for r in fp["runs"]:
+            if r["failed"]:
+                L.append(f"| {r['factor']:g} | failed: {r['failed']} | | | | | | |")
+            else:
+                cu = r.get("cpu_use_percent")
+                L.append(f"| {r['factor']:g} | {r['particles']} | {r['steps']} | "
+                         f"{r['stroke_mm']:.2f} | {r['wall_s']:.0f} | {r['cpu_s']:.0f} | "
+                         f"{'-' if cu is None else f'{cu:.0f} %'} | "
+                         f"{r['peak_force_kN']:.1f} |")
+        L.append("")
+        if "peak_force_difference_percent" in fp:
+            L.append(f"{fp['compared']}: peak force {fp['peak_force_difference_percent']:+.2f} %, "
+                     f"force curve (mean over 0.25 mm of stroke) at most "
+                     f"{fp.get('curve_difference_percent_of_peak', float('nan')):.2f} % of the "
+                     f"peak apart, for {1 / fp['cpu_ratio']:.2f} x the CPU time and "
+                     f"{1 / fp['wall_ratio']:.2f} x the wall time"
+                     + ("" if abs((fp["runs"][0].get("cpu_use_percent") or 0)
+                                  - (fp["runs"][-1].get("cpu_use_percent") or 0)) < 10 else
+                        " (the two ran at different CPU use, so the CPU time is the figure to "
+                        "compare)") + ".\n")
+    # the paragraph: what it shows, from the numbers
+    bar, up = t["scenes"].get("bar"), t["scenes"].get("upset")
+    if bar:
+        cp, cm = bar["codes"]["plugin"].get("chosen"), bar["codes"]["machdyn"].get("chosen")
+        if cp and cm:
+            sp = next(it["steps"] for it in bar["codes"]["plugin"]["ladder"]
+                      if it["factor"] == cp["factor"])
+            sm = next(it["steps"] for it in bar["codes"]["machdyn"]["ladder"]
+                      if it["factor"] == cm["factor"])
+            words.append(
+                f"on the bar the plugin meets the {bar['target']:g} period target up to "
+                f"cfl {cp['factor']:g} ({sp} steps, {cp['cpu_s']:.2f} CPU s), MACHDYN only up "
+                f"to smd/adjust_dt {cm['factor']:g} ({sm} steps, {cm['cpu_s']:.2f} CPU s): at "
+                f"equal accuracy MACHDYN takes {bar['time_to_solution_ratio']:.1f} x the "
+                f"plugin's CPU time, from {sm / sp:.2f} x the steps at "
+                f"{(cm['cpu_s'] / sm) / (cp['cpu_s'] / sp):.2f} x the CPU time per step "
+                "(whole run, setup included)")
+        elif cp:
+            words.append(f"on the bar the plugin meets the {bar['target']:g} target up to cfl "
+                         f"{cp['factor']:g} ({cp['cpu_s']:.2f} CPU s); no MACHDYN factor does")
+    if up:
+        cp = up["codes"]["plugin"].get("chosen")
+        best = min((it["error"] for it in up["codes"]["plugin"]["ladder"]
+                    if it["error"] is not None), default=None)
+        if cp:
+            w = (f"in the frictionless upsetting the plugin meets the {100 * up['target']:g} % "
+                 f"force target up to cfl {cp['factor']:g} ({cp['cpu_s']:.2f} CPU s)")
+        else:
+            w = (f"in the frictionless upsetting no factor brings the paper's settings under "
+                 f"the {100 * up['target']:g} % force target (best {fmt_pct(best)}, the same "
+                 "at every factor: the error is not the time step's)")
+        for vname, v in up.get("variants", {}).items():
+            vc, ve = v.get("chosen"), v.get("cheapest_passing")
+            w += (f"; with the dies' load at the particles' surface points ({vname}) the same "
+                  f"q1 0.6, Hg 10 " + (f"meet it up to cfl {vc['factor']:g} ({vc['cpu_s']:.2f} "
+                                        f"CPU s, error {fmt_pct(vc['error'])})" if vc else
+                                        "do not meet it either"))
+            if vc and ve and ve["factor"] != vc["factor"]:
+                st = {it["factor"]: it["steps"] for it in v["ladder"]}
+                if st[ve["factor"]] == st[vc["factor"]]:
+                    w += (f"; cfl {ve['factor']:g} takes the same {st[vc['factor']]} steps "
+                          f"({ve['cpu_s']:.2f} CPU s): there the step is set by the damping "
+                          "limit of viscosity and hourglass control, not by the factor "
+                          "(accuracy-cost.md)")
+                else:
+                    w += (f"; the cheapest passing run is cfl {ve['factor']:g} "
+                          f"({ve['cpu_s']:.2f} CPU s)")
+        words.append(w + "; MACHDYN cannot run this scene (its moving STL die does not load "
+                     "the billet, [machdyn-forging.md](machdyn-forging.md)), so there is no "
+                     "ratio")
+    if fp and "peak_force_difference_percent" in fp:
+        words.append(
+            f"in the forging pipe, cfl {fp['runs'][-1]['factor']:g} changes the peak punch "
+            f"force by {fp['peak_force_difference_percent']:+.1f} % against the default "
+            f"cfl {fp['runs'][0]['factor']:g} for {1 / fp['cpu_ratio']:.2f} x the CPU time")
+    if words:
+        L.append("What it shows: " + "; ".join(words) + ". The chosen factor is the largest "
+                 "one that passes on the ladder, not a tuned optimum: a factor between two "
+                 "rungs may do as well.\n")
+    return L
+
+
 def machine():
     cpu = platform.processor() or ""
     try:
@@ -628,6 +1047,20 @@ def machine():
     except OSError:
         pass
     return {"cpu": cpu, "cores": os.cpu_count(), "platform": platform.platform()}
+
+
+def run_tts(summary, host, out, a, plugin=None):
+    """Run the time-to-solution part into summary["time_to_solution"], keeping an earlier
+    forging result when the forging runs are not repeated. The plugin: --plugin, else the
+    given one (the speed cases' snapshot), else build/HOST/tlsphplugin.so."""
+    plugin = Path(a.plugin) if a.plugin else (plugin or ROOT / "build" / host / "tlsphplugin.so")
+    prev = (summary.get("time_to_solution") or {}).get("scenes", {}).get("forging_pipe")
+    print(f"time to solution on host {host} (factors {TTS_FACTORS}"
+          + (", forging pipe" if a.forging else "") + ") ...", flush=True)
+    t = time_to_solution(host, out, plugin, reps=max(1, a.tts_reps), forging=a.forging)
+    if not a.forging and prev:
+        t["scenes"]["forging_pipe"] = prev
+    summary["time_to_solution"] = t
 
 
 def main(argv=None):
@@ -641,11 +1074,32 @@ def main(argv=None):
                          "unless --run is given too)")
     ap.add_argument("--run", action="store_true", help="with --write-doc: measure first")
     ap.add_argument("--doc", default=str(ROOT / "doc" / "performance.md"))
+    ap.add_argument("--no-tts", action="store_true",
+                    help="skip the time-to-solution ladders (bar, upset; an earlier result in "
+                         "summary.json is kept)")
+    ap.add_argument("--tts-only", action="store_true",
+                    help="run only the time-to-solution part and merge it into OUT/summary.json")
+    ap.add_argument("--forging", action="store_true",
+                    help="time to solution: also the quick pipe at cfl 0.3 and 0.6 (2 ranks, "
+                         "minutes); without it an earlier forging result in summary.json is kept")
+    ap.add_argument("--tts-reps", type=int, default=1,
+                    help="runs per ladder point (minimum CPU time kept)")
+    ap.add_argument("--plugin", default=None,
+                    help="plugin binary for the time-to-solution runs (copied first; default "
+                         "build/HOST/tlsphplugin.so of the first host)")
     a = ap.parse_args(argv)
     out = Path(a.out).resolve()
     summary_path = out / "summary.json"
 
-    if not a.write_doc or a.run:
+    if a.tts_only:
+        host = (a.hosts or "pypi").split(",")[0]
+        summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}
+        run_tts(summary, host, out, a)
+        out.mkdir(parents=True, exist_ok=True)
+        summary_path.write_text(json.dumps(summary, indent=2) + "\n")
+        print(f"\n{fmt_tts(summary['time_to_solution'])}\n\nmerged time_to_solution into "
+              f"{summary_path}")
+    elif not a.write_doc or a.run:
         if a.hosts:
             hosts = a.hosts.split(",")
         else:
@@ -670,9 +1124,16 @@ def main(argv=None):
             hs["lammps"] = next(v["lammps"] for v in hs["measurements"].values())
             summary["hosts"][h] = hs
         summary["total_wall_s"] = time.perf_counter() - t0
+        # an earlier time to solution is kept (its own date) when it is not rerun
+        old = json.loads(summary_path.read_text()) if summary_path.exists() else {}
+        if old.get("time_to_solution"):
+            summary["time_to_solution"] = old["time_to_solution"]
+        if not a.no_tts:
+            run_tts(summary, hosts[0], out, a, out / hosts[0] / "plugin" / "tlsphplugin.so")
         out.mkdir(parents=True, exist_ok=True)
         summary_path.write_text(json.dumps(summary, indent=2) + "\n")
-        print(f"\n{fmt_table(summary)}\n\nwrote {summary_path} "
+        tt = f"\n\n{fmt_tts(summary['time_to_solution'])}" if summary.get("time_to_solution") else ""
+        print(f"\n{fmt_table(summary)}{tt}\n\nwrote {summary_path} "
               f"({summary['total_wall_s']:.0f} s)")
     if a.write_doc:
         summary = json.loads(summary_path.read_text())
