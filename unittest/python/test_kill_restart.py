@@ -90,8 +90,7 @@ def runs(tmp_path_factory):
     a_run = lmp(FULL, ref)
     assert restart_steps(ref) == list(range(EVERY, NSTEPS + 1, EVERY))
 
-    # the same run, killed (SIGKILL to its process group) once two restart files exist;
-    # 0.3 s after the second appears it is complete and the next one is far away
+    # the same run, killed (SIGKILL to its process group) once two restart files exist
     p = start(cut)
     t0 = time.time()
     while len(restart_steps(cut)) < 2 and p.poll() is None and time.time() - t0 < 600:
@@ -103,7 +102,13 @@ def runs(tmp_path_factory):
     steps = restart_steps(cut)
     assert 2 <= len(steps) and steps[-1] < NSTEPS
     assert not (cut / "final.dump").exists()
-    newest = steps[-1]
+    # the newest file the run finished writing: on a fast machine the kill can land while
+    # a later one is being written (LAMMPS refuses that one as incomplete); a complete one
+    # has the size of the uninterrupted run's file of the same step
+    done = [n for n in steps
+            if (cut / f"rst.{n}").stat().st_size == (ref / f"rst.{n}").stat().st_size]
+    assert done and done[-1] >= steps[-2], (steps, done)
+    newest = done[-1]
     b_run = lmp(CONTINUE.format(file=f"rst.{newest}"), cut)
     a, b = read_dump(ref / "final.dump"), read_dump(cut / "final.dump")
     return dict(a=a, b=b, ga=globals_of(a_run.out), gb=globals_of(b_run.out), newest=newest)
