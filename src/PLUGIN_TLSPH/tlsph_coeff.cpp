@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstring>
 #include <mpi.h>
-#include <stdexcept>
 
 using namespace LAMMPS_NS;
 
@@ -54,7 +53,6 @@ void CoeffWords::require(bool ok, const std::string &what, double value)
 void CoeffWords::fail(const std::string &message)
 {
   lmp->error->all(FLERR, "Pair tlsph {}", message);
-  throw std::logic_error(message);    // not reached: Error::all does not return
 }
 
 namespace {
@@ -68,9 +66,9 @@ struct Reader {
 
 template <size_t N> std::string names(const Reader (&table)[N])
 {
-  std::string s;
-  for (size_t i = 0; i < N; i++) s += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(table[i].name);
-  return s;
+  std::vector<std::string> v;
+  for (const Reader &r : table) v.emplace_back(r.name);
+  return or_list(v);
 }
 
 // the model word of a sub-model family (eos log|linear|polynomial), then its read()

@@ -22,8 +22,18 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace TLSPH {
+
+// "a, b or c", for the message of an unknown name
+inline std::string or_list(const std::vector<std::string> &names)
+{
+  std::string s;
+  for (size_t i = 0; i < names.size(); i++)
+    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return s;
+}
 
 // the models of a family, held by value (a few doubles each)
 template <class... Models> struct Family {
@@ -40,13 +50,7 @@ template <class... Models> struct Family {
   template <class M> const M &get() const { return std::get<M>(models); }
 
   // the models' names, "a, b or c", for the message of an unknown one
-  static std::string names()
-  {
-    std::string s;
-    int i = 0;
-    ((s += (i == 0 ? "" : i + 1 == count ? " or " : ", ") + std::string(Models::name), ++i), ...);
-    return s;
-  }
+  static std::string names() { return or_list({Models::name...}); }
 
   template <class V> void each_coefficient(V &&v)
   {
