@@ -124,7 +124,7 @@ void FixTLSPHReset::reset_bodies(const std::vector<int> &tripped)
     if (!pair->deformation(i, F) || !polar_decomposition(F, R, U)) {
       // an inverted particle restarts from where it is, with its history; the deformation
       // since the last reset is lost from its cumulative F, which is flagged
-      if (st[i][Col::FTOT_LOST] == 0.0) lost++;
+      lost++;
       st[i][Col::FTOT_LOST] = 1.0;
       continue;
     }
@@ -135,9 +135,11 @@ void FixTLSPHReset::reset_bodies(const std::vector<int> &tripped)
     st[i][Col::NRESET] += 1.0;
   }
   pair->build_partners(&only);
-  MPI_Allreduce(&count, &last_count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  bigint lost_all = 0;
-  MPI_Allreduce(&lost, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  const bigint loc[2] = {count, lost};
+  bigint all[2];
+  MPI_Allreduce(loc, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  last_count = all[0];
+  const bigint lost_all = all[1];
   if (lost_all > 0 && comm->me == 0)
     error->warning(FLERR,
                    "Fix tlsph/reset step {}: {} particles with a non-invertible F (det F <= 0) "
