@@ -37,6 +37,7 @@ static constexpr int NREC = 4;               // per-atom record: length, f (3)
 
 FixTLSPHIntegrate::FixTLSPHIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), cfl(0.0), dtmax(0.0), dtlimit(0.0), dtlimit_read(0.0),
+    damping_sets_dt(false),
     frestart(nullptr), nmax(atom->nmax), pair(nullptr)
 {
   TLSPH::KeywordSet given(lmp, "Fix tlsph/integrate");
@@ -62,7 +63,7 @@ FixTLSPHIntegrate::FixTLSPHIntegrate(LAMMPS *lmp, int narg, char **arg) :
                       "the step is LAMMPS's timestep)");
   time_integrate = 1;
   vector_flag = 1;
-  size_vector = 2;
+  size_vector = 3;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -151,8 +152,11 @@ void FixTLSPHIntegrate::end_of_step()
 void FixTLSPHIntegrate::adapt_dt(double limit)
 {
   if (!(limit > 0.0)) {
-    double dtloc = std::min(pair->stable_dt(), pair->damping_dt() / cfl);
-    MPI_Allreduce(&dtloc, &limit, 1, MPI_DOUBLE, MPI_MIN, world);
+    const double loc[2] = {pair->stable_dt(), pair->damping_dt() / cfl};
+    double glob[2];
+    MPI_Allreduce(loc, glob, 2, MPI_DOUBLE, MPI_MIN, world);
+    limit = std::min(glob[0], glob[1]);
+    damping_sets_dt = glob[1] < glob[0];
   }
   dtlimit = limit;
   double dt = cfl * limit;
@@ -166,10 +170,11 @@ void FixTLSPHIntegrate::adapt_dt(double limit)
   output->reset_dt();
 }
 
-// 1 = current time step, 2 = elapsed simulated time
+// 1 = current time step, 2 = elapsed simulated time, 3 = 1 if the damping limit set it
 double FixTLSPHIntegrate::compute_vector(int n)
 {
   if (n == 0) return update->dt;
+  if (n == 2) return damping_sets_dt ? 1.0 : 0.0;
   return update->atime + (update->ntimestep - update->atimestep) * update->dt;
 }
 

@@ -42,6 +42,7 @@ class FixTLSPHIntegrate : public Fix {
   double cfl, dtmax, dtv, dtf;
   double dtlimit;         // global limit of the last step, dt = cfl x dtlimit (cfl only)
   double dtlimit_read;    // the limit read from a restart file for the next setup, 0: none
+  bool damping_sets_dt;   // the damping forces' limit, not the CFL limit, set the last step
   // per atom, from a restart file until the first step uses it: 1 if set, then f (4);
   // nullptr otherwise, so a run that did not read a restart file carries nothing
   double **frestart;

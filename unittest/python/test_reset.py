@@ -244,7 +244,7 @@ compute en all tlsph/energy
 variable spd atom sqrt(vx*vx+vy*vy+vz*vz)
 compute vmax all reduce max v_spd
 variable nr equal f_reset[1]
-fix p all print 1 "$(step) $(dt:%.10g) ${nr} $(c_en[6]:%.10g) $(f_ht[3]:%.10g) $(c_vmax:%.6g)" &
+fix p all print 1 "$(step) $(dt:%.10g) ${nr} $(c_en[6]:%.10g) $(f_ht[3]:%.10g) $(c_vmax:%.6g) $(f_int[3])" &
     file hist.txt screen no
 run 3000
 """
@@ -252,10 +252,14 @@ run 3000
 
 def test_upsetting_energy_and_speed_continuous_at_resets(tmp_path):
     lmp(UPSET, tmp_path)
-    step, dt, nres, esum, fz, vmax = read_print(tmp_path / "hist.txt").T
+    step, dt, nres, esum, fz, vmax, damped = read_print(tmp_path / "hist.txt").T
     work = np.concatenate([[0.0], np.cumsum(10.0 * fz[1:] * dt[1:])])    # top layer's work
     resets = np.nonzero(np.diff(nres) > 0)[0] + 1
     assert len(resets) >= 2, nres[-1]
+    # the damping limit sets the step only after the first reset, and it is then shorter
+    # than any step the CFL limit set (fix tlsph/integrate's third value)
+    assert set(damped) <= {0.0, 1.0} and damped[:resets[0]].max() == 0.0
+    assert damped.sum() > 0 and dt[damped == 1].max() < dt[damped == 0].min(), damped.sum()
     assert vmax.max() < 15.0, vmax.max()    # driven at 10 m/s
     # energy balance: kinetic + internal + dissipated = initial + work, to 5 %
     balance = esum - esum[0] - work
