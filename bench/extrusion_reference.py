@@ -76,7 +76,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from upset_reference import (DMAT, Geometry, assemble_blocks, assemble_vec,  # noqa: E402
-                             block_solve, element_rates, friction_pot, internal)
+                             armijo, block_solve, element_rates, friction_pot,
+                             internal)
 
 A, B, LAND, SIGMA, U = 7.0, 10.0, 2.0, 0.5, 1.0
 V = U * B ** 2 / (B ** 2 - A ** 2)
@@ -271,17 +272,9 @@ class Extrusion:
             gr = g.copy()
             gr[fixed] = 0.0
             dv = block_solve(blk, -gr, fixed, self.m)
-            E0 = E + friction_pot(s, lim, u0)
-            slope = gr @ dv
-            alpha = 1.0
-            for _ in range(40):
-                vt = v + alpha * dv
-                Et, _, _ = internal(geo, vt, sig, e0, Kp, need_hess=False)
-                Et += friction_pot(vt[sd] - vr, lim, u0)
-                if Et <= E0 + 1e-4 * alpha * slope:
-                    break
-                alpha *= 0.5
-            v = vt
+            alpha, v = armijo(lambda w: internal(geo, w, sig, e0, Kp, need_hess=False)[0]
+                              + friction_pot(w[sd] - vr, lim, u0),
+                              v, dv, E + friction_pot(s, lim, u0), gr @ dv, 40)
             dN = np.max(np.abs(Nnew - N)) / max(np.max(np.abs(Nnew)), 1e-30)
             N = Nnew if it < 100 else N + 0.5 * (Nnew - N)
             dvn = alpha * np.max(np.abs(dv)) / np.max(np.abs(v))

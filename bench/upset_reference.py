@@ -220,6 +220,19 @@ def block_solve(blk, rhs, fixed, m):
     return np.concatenate(x)
 
 
+def armijo(energy, v, dv, E0, slope, halvings):
+    """Backtracking (Armijo) line search along the Newton step dv from v: the first of
+    alpha = 1, 1/2, ... (at most `halvings` tries) with energy(v + alpha dv) <= E0 +
+    1e-4 alpha slope (slope = gradient . dv). Returns alpha and the new field."""
+    alpha = 1.0
+    for _ in range(halvings):
+        vt = v + alpha * dv
+        if energy(vt) <= E0 + 1e-4 * alpha * slope:
+            break
+        alpha *= 0.5
+    return alpha, vt
+
+
 def friction_pot(u, muN, u0):
     a = u / u0
     return np.sum(muN * (2 / np.pi) * (u * np.arctan(a) - 0.5 * u0 * np.log1p(a * a)))
@@ -307,17 +320,9 @@ class Model:
             gr[fixed] = 0.0
             dv = block_solve(blk, -gr, fixed, self.m)
             # Armijo backtracking on the convex functional (N frozen)
-            E0 = E + friction_pot(uc, mN, self.u0)
-            slope = gr @ dv
-            alpha = 1.0
-            for _ in range(30):
-                vt = v + alpha * dv
-                Et, _, _ = internal(geo, vt, sig, e0, Kp, need_hess=False)
-                Et += friction_pot(vt[2 * cn], mN, self.u0)
-                if Et <= E0 + 1e-4 * alpha * slope:
-                    break
-                alpha *= 0.5
-            v = vt
+            alpha, v = armijo(lambda w: internal(geo, w, sig, e0, Kp, need_hess=False)[0]
+                              + friction_pot(w[2 * cn], mN, self.u0),
+                              v, dv, E + friction_pot(uc, mN, self.u0), gr @ dv, 30)
             dN = np.max(np.abs(Nnew - N)) / max(np.max(np.abs(Nnew)), 1e-30)
             # lagged reactions; under-relaxed only if the plain update stalls (> 100 its)
             N = Nnew if it < 100 else N + 0.5 * (Nnew - N)
