@@ -209,6 +209,8 @@ def stability(case, out, l0, d, frames, facts):
         max_particle_speed=st.get("speed_max"), speed_bound=SPEED_BOUND * vmax,
         speed_ok=(st["speed_max"] <= SPEED_BOUND * vmax) if "speed_max" in st else None,
         resets=int(d["resets"][-1]),
+        # share of the steps whose length the damping forces' limit set (not the CFL limit)
+        damping_limited_steps=st.get("damping_limited"),
         work_dies_J=work, energy_sum_J=esum, contact_energy_J=econ,
         energy_terms_J={k: st.get(f"{k}_J") for k in
                         ("kinetic", "elastic", "plastic", "viscous", "hourglass", "contact",

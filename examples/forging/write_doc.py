@@ -55,8 +55,9 @@ def table(runs, res):
             "max die overlap / l0 (step max over run) | max particle speed (bound) | "
             "die work W (J) | billet E: KE+elastic+plastic+viscous+hourglass (J) | "
             "contacts E_c (J) | balance error (W-E-E_c)/W | share to the contacts (W-E)/W | "
-            "first blow-up (speed > bound) at | balance error just before it |",
-            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+            "first blow-up (speed > bound) at | balance error just before it | "
+            "steps the damping limit set |",
+            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     cmds = []
     for c in CASES:
         f = runs / f"{c}-{res}" / "summary.json"
@@ -88,9 +89,10 @@ def table(runs, res):
                 f"{pct(st['energy_balance_rel_error'], '.2f') if st.get('contact_energy_J') is not None else 'n/a'} | "
                 f"{pct(st.get('energy_balance_rel_error_without_contact', st['energy_balance_rel_error']), '.1f')} | "
                 f"{'none' if st.get('first_speed_blowup_at_mm') is None else format(st['first_speed_blowup_at_mm'], '.2f') + ' mm'} | "
-                f"{'' if st.get('energy_balance_rel_error_before_first_blowup') is None else format(100 * st['energy_balance_rel_error_before_first_blowup'], '.1f') + ' %'} |")
+                f"{'' if st.get('energy_balance_rel_error_before_first_blowup') is None else format(100 * st['energy_balance_rel_error_before_first_blowup'], '.1f') + ' %'} | "
+                f"{pct(st.get('damping_limited_steps'), '.1f')} |")
         else:
-            stab.append(f"| {c} | not measured (older run) | | | | | | | | | | | | |")
+            stab.append(f"| {c} | not measured (older run) | | | | | | | | | | | | | |")
         cmds.append(f"# {c}: " + s["command"].replace(str(fg.ROOT), "$REPO"))
     pics = []
     img = fg.ROOT / "doc" / "img" / "forging"
