@@ -468,6 +468,10 @@ void PairTLSPH::resolve_partners()
     return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
   };
   std::vector<tagint> lost;
+  // the longest of the bonds found too long: its length over the bond's support radius,
+  // its reference length over the support radius, and the two IDs (for the message)
+  double worst[4] = {0.0, 0.0, 0.0, 0.0};
+  int nmissing = 0;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & gbit)) continue;
     for (int p = 0; p < state->npartner[i]; p++) {
@@ -476,6 +480,20 @@ void PairTLSPH::resolve_partners()
       // beyond the ghost cutoff counts as lost on any rank count, found locally or not
       if (j < 0 || dist2(atom->x[i], atom->x[j]) > cutghost2) {
         lost.push_back(atom->tag[i]);
+        if (j < 0)
+          nmissing++;
+        else {
+          const double *b = state->bond[i] + p * NBOND;
+          const double r0 = Vec3(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]).norm();
+          const double h = 0.5 * (support_radius(i) + support_radius(j));
+          const double r = std::sqrt(dist2(atom->x[i], atom->x[j]));
+          if (r / h > worst[0]) {
+            worst[0] = r / h;
+            worst[1] = r0 / h;
+            worst[2] = atom->tag[i];
+            worst[3] = state->partner[i][p];
+          }
+        }
         j = i;    // inert until the error below
       }
       state->jlocal[i][p] = j;
@@ -485,11 +503,32 @@ void PairTLSPH::resolve_partners()
   MPI_Allreduce(&nlost, &nall, 1, MPI_INT, MPI_SUM, world);
   if (nall) {
     report_bad(lost, "a partner beyond the ghost cutoff");
+    int nmiss_all;
+    MPI_Allreduce(&nmissing, &nmiss_all, 1, MPI_INT, MPI_SUM, world);
+    struct { double r; int rank; } mine{worst[0], comm->me}, top;
+    MPI_Allreduce(&mine, &top, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+    MPI_Bcast(worst, 4, MPI_DOUBLE, top.rank, world);
+    // atoms that left through a fixed or shrink-wrapped boundary are gone from every rank
+    bigint here = atom->nlocal, now;
+    MPI_Allreduce(&here, &now, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    const std::string gone = now < atom->natoms
+        ? fmt::format("; {} atoms have left the box (lost through a boundary): their partners "
+                      "cannot be found",
+                      atom->natoms - now)
+        : std::string();
+    const std::string far = worst[0] > 0.0
+        ? fmt::format("; the longest bond, of atoms {} and {}, is {:.3g} x its support radius "
+                      "({:.3g} x in the reference configuration)",
+                      (tagint) worst[2], (tagint) worst[3], worst[0], worst[1])
+        : std::string();
+    const std::string missing = nmiss_all > 0
+        ? fmt::format("; {} of them not among this rank's atoms and ghosts", nmiss_all)
+        : std::string();
     error->all(FLERR,
-               "Pair tlsph: {} partners are beyond the ghost cutoff (bonds stretched past "
-               "cut_factor {} x support radius): raise pair_style tlsph cut_factor, the neighbor "
-               "skin or comm_modify cutoff, or reset the reference configuration",
-               nall, cut_factor);
+               "Pair tlsph: {} partners are beyond the ghost cutoff (cut_factor {} x support "
+               "radius){}{}{}: raise pair_style tlsph cut_factor, the neighbor skin or "
+               "comm_modify cutoff, or reset the reference configuration (fix tlsph/reset)",
+               nall, cut_factor, far, missing, gone);
   }
 }
 

@@ -87,3 +87,53 @@ def test_good_base_input_runs(tmp_path):
     # the catalogue's base input itself is valid, so each case fails for its own reason
     run = lmp(BASE.format(**GOOD), tmp_path)
     assert not run.errors()
+
+
+STRETCH = """
+units si
+boundary {bnd}
+atom_style atomic
+atom_modify map array
+comm_modify vel yes
+lattice sc 1.0
+region box block 0 4 0 4 0 8
+create_box 1 box
+create_atoms 1 box
+mass 1 7.7e-6
+pair_style tlsph
+pair_coeff 1 1 {steel}
+fix state all tlsph/state
+timestep 1e-5
+region upper block INF INF INF INF 4 INF
+group upper region upper
+group lower subtract all upper
+fix int lower tlsph/integrate
+fix pull upper move linear 0 0 {v} units box
+run 1000
+"""
+
+
+def test_bonds_past_the_ghost_cutoff_are_named_with_their_length(tmp_path):
+    # the top half pulled away at 20 km/s (four times the sound speed): the bonds across the
+    # cut stretch past cut_factor 1.5 x support radius; the error names the longest bond's
+    # atoms and its length against the support radius, so a stretched bond is told from a
+    # lost atom
+    run = lmp(STRETCH.format(bnd="s s s", steel=STEEL, v=2.0e4), tmp_path, check=False)
+    assert 0 < run.rc < 128, run.out[-2000:]
+    err = " ".join(run.errors())
+    assert "beyond the ghost cutoff" in err and "the longest bond, of atoms" in err, err
+    assert "x its support radius" in err and "have left the box" not in err, err
+    ratio = float(err.split(" x its support radius")[0].split(" is ")[-1])
+    ref = float(err.split(" x in the reference")[0].split("(")[-1])
+    assert 1.5 < ratio < 2.5 and ref < 1.0, (ratio, ref)    # measured 1.59 and 0.995
+
+
+def test_partners_lost_through_a_fixed_boundary_are_named_as_lost(tmp_path):
+    # through a fixed boundary atoms leave the box: the error says how many, so that the
+    # missing partners are not taken for stretched bonds
+    run = lmp(STRETCH.format(bnd="s s f", steel=STEEL, v=500.0)
+              .replace("region box block 0 4 0 4 0 8", "region box block 0 4 0 4 -0.5 8.5")
+              .replace("create_atoms 1 box", "create_atoms 1 region box"), tmp_path, check=False)
+    assert 0 < run.rc < 128, run.out[-2000:]
+    err = " ".join(run.errors())
+    assert "25 atoms have left the box" in err and "longest bond" not in err, err
