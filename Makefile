@@ -52,8 +52,9 @@ sanitize: $(HOSTS_ENV)
 
 # the stability suite in full (long) mode on 1 and 2 ranks (the bad-input catalogue too), with the four forging cases over
 # their whole stroke (2 ranks, about an hour on 2 cores); numbers in build/stability/summary.json
-# and build/forging/CASE-quick/summary.json, tables in doc/stability.md
-stability: build-pypi
+# and build/forging/CASE-quick/summary.json, tables in doc/stability.md. Both hosts are built:
+# the catalogue reads a restart file that the other host's LAMMPS wrote
+stability: build
 	@rc=0; TLSPH_STABILITY_FULL=1 TLSPH_HOST=pypi TLSPH_BUILD_DIR=$(CURDIR)/build/pypi \
 	  $(TLSPH_CACHE)/venv-pypi/bin/python -m pytest -q -rxX unittest/python/test_stability.py \
 	  unittest/python/test_bad_input.py unittest/python/test_kill_restart.py \
