@@ -478,7 +478,8 @@ void PairTLSPH::resolve_partners()
       int j = atom->map(state->partner[i][p]);
       if (j >= 0) j = domain->closest_image(i, j);
       // beyond the ghost cutoff counts as lost on any rank count, found locally or not
-      if (j < 0 || dist2(atom->x[i], atom->x[j]) > cutghost2) {
+      const double d2 = j >= 0 ? dist2(atom->x[i], atom->x[j]) : 0.0;
+      if (j < 0 || d2 > cutghost2) {
         lost.push_back(atom->tag[i]);
         if (j < 0)
           nmissing++;
@@ -486,7 +487,7 @@ void PairTLSPH::resolve_partners()
           const double *b = state->bond[i] + p * NBOND;
           const double r0 = Vec3(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]).norm();
           const double h = 0.5 * (support_radius(i) + support_radius(j));
-          const double r = std::sqrt(dist2(atom->x[i], atom->x[j]));
+          const double r = std::sqrt(d2);
           if (r / h > worst[0]) {
             worst[0] = r / h;
             worst[1] = r0 / h;
@@ -522,7 +523,7 @@ void PairTLSPH::resolve_partners()
                       (tagint) worst[2], (tagint) worst[3], worst[0], worst[1])
         : std::string();
     const std::string missing = nmiss_all > 0
-        ? fmt::format("; {} of them not among this rank's atoms and ghosts", nmiss_all)
+        ? fmt::format("; {} of them not among their rank's atoms and ghosts", nmiss_all)
         : std::string();
     error->all(FLERR,
                "Pair tlsph: {} partners are beyond the ghost cutoff (cut_factor {} x support "
