@@ -16,6 +16,8 @@ include(TLSPHHost)
 
 option(TLSPH_ENABLE_TESTING "build the GoogleTest unit tests and register the pytest suite" ON)
 option(TLSPH_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TLSPH_NATIVE "compile for this machine's CPU (-march=native: its vector units and FMA; \
+the plugin then runs only on CPUs with the same instruction sets)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -34,6 +36,13 @@ target_compile_definitions(tlsphplugin PRIVATE LAMMPS_SMALLBIG OMPI_SKIP_MPICXX 
 # mismatched host gets to the version guard in tlsph_plugin.cpp instead of failing in dlopen
 target_link_libraries(tlsphplugin PRIVATE MPI::MPI_CXX Eigen3::Eigen)
 target_compile_options(tlsphplugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
+if(TLSPH_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native TLSPH_HAS_MARCH_NATIVE)
+  if(TLSPH_HAS_MARCH_NATIVE)
+    target_compile_options(tlsphplugin PRIVATE -march=native)
+  endif()
+endif()
 if(TLSPH_SANITIZE)
   target_compile_options(tlsphplugin PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(tlsphplugin PRIVATE -fsanitize=address,undefined)

@@ -944,17 +944,18 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
   const double *bd = state->bond[i];
   double **st = state->state;
   const Material &m = mat[atom->type[i]];
-  k.F.setZero();
-  k.Fd.setZero();
-  k.trip2 = 0.0;
+  // the sums in locals, so that they stay in registers (the compiler cannot tell that k
+  // does not alias x, v or the bond data, and would store them back every bond)
+  Mat3 F = Mat3::Zero(), Fd = Mat3::Zero();
+  double trip2 = 0.0;
   for (int p = 0; p < n; p++) {
     const int j = jl[p];
     const double *b = bd + p * NBOND;
     const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
     const Vec3 dx = CMap3(x0 + 3 * j) - xi;
     const Vec3 dv = CMap3(v0 + 3 * j) - vi;
-    k.F.noalias() += dx * g.transpose();
-    k.Fd.noalias() += dv * g.transpose();
+    F.noalias() += dx * g.transpose();
+    Fd.noalias() += dv * g.transpose();
     if (FL & (VISC | HG)) {
       sep[p] = dx;
       rel[p] = dv;
@@ -962,7 +963,7 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
     if (FL & (TRIP | FAIL)) {
       const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
       if (FL & TRIP)    // reset trigger: change of the pair separation
-        k.trip2 = std::max(k.trip2, (dx - dX).squaredNorm());
+        trip2 = std::max(trip2, (dx - dX).squaredNorm());
       if (FL & FAIL) {    // separation: the bond's stretch, or either side has failed
         const FailureStretch &fs = m.failure.get<FailureStretch>();
         if ((fs.on() && fs.bond_fails(dx.norm(), dX.norm())) || st[i][Col::FAILED] > 0.0 ||
@@ -971,7 +972,10 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
       }
     }
   }
-  if (domain->dimension == 2) k.F(2, 2) = 1.0;
+  if (domain->dimension == 2) F(2, 2) = 1.0;
+  k.F = F;
+  k.Fd = Fd;
+  k.trip2 = trip2;
 }
 
 // Eq. 10-11 and 19-25 for particle i at the kinematics k: the rotation R of F = R U, the
