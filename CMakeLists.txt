@@ -17,7 +17,8 @@ include(TLSPHHost)
 option(TLSPH_ENABLE_TESTING "build the GoogleTest unit tests and register the pytest suite" ON)
 option(TLSPH_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TLSPH_NATIVE "compile for this machine's CPU (-march=native: its vector units and FMA; \
-the plugin then runs only on CPUs with the same instruction sets)" ON)
+the plugin then runs only on CPUs with the same instruction sets, and its round-off depends on \
+where the data lie in memory)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -40,7 +41,8 @@ if(TLSPH_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native TLSPH_HAS_MARCH_NATIVE)
   if(TLSPH_HAS_MARCH_NATIVE)
-    target_compile_options(tlsphplugin PRIVATE -march=native)
+    # -Wmaybe-uninitialized: false positives inside GCC's AVX-512 intrinsics headers
+    target_compile_options(tlsphplugin PRIVATE -march=native -Wno-maybe-uninitialized)
   endif()
 endif()
 if(TLSPH_SANITIZE)

@@ -2,8 +2,9 @@
    TLSPH plugin: fix tlsph/integrate
    Velocity Verlet (Algorithm 1): half kick, drift, forces, half kick. It integrates only
    its group, so stock fixes (fix move, fix setforce, velocity set) can drive subgroups.
-   With "cfl S" the step is S times the smallest particle limit l0/(c0 + |v|) over all
-   ranks, and never above the explicit limit of the velocity-damping forces (viscosity,
+   With "cfl S" the step is S times the smallest particle limit l/(c0 + |v|) over all
+   ranks (l: the particle's shortest reference bond times its stretch sqrt(3 / tr C^-1),
+   pair tlsph), and never above the explicit limit of the velocity-damping forces (viscosity,
    viscous hourglass; pair tlsph's damping_dt), set at the end of every step for the next.
    A restart file written during a run also holds each atom's force of that step and the
    CFL limit: forces that depend on velocity were evaluated with v(n+1/2) in the step, so
@@ -91,7 +92,7 @@ int FixTLSPHIntegrate::setmask()
 void FixTLSPHIntegrate::init()
 {
   pair = PairTLSPH::find(lmp, cfl > 0.0 ? "Fix tlsph/integrate cfl" : nullptr);
-  if (cfl > 0.0) pair->request_damping_dt();
+  if (cfl > 0.0) pair->request_dt_limits();
   if (cfl == 0.0 && pair && pair->has_damping() && comm->me == 0 &&
       !modify->get_fix_by_style("^tlsph/reset$").empty())
     error->warning(FLERR, "Fix tlsph/integrate: fixed time step with fix tlsph/reset and "

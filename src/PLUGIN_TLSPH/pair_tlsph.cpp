@@ -54,7 +54,7 @@ static inline double elastic_energy(const Material &m, const Mat3 &s, double J, 
 PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     Pair(lmp), state(nullptr),
     tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), tally_requested(0),
-    dt_crit(0.0), dt_damp(1.0e300), damping_requested(false), maxwarn(10), reset_up(0.0),
+    dt_crit(0.0), dt_damp(1.0e300), dt_requested(false), maxwarn(10), reset_up(0.0),
     reset_length(0.0), nmax_trip(0), spacing_stale(true), consistency_on(false)
 {
   single_enable = 0;
@@ -141,7 +141,7 @@ void PairTLSPH::coeff(int narg, char **arg)
 
 void PairTLSPH::init_style()
 {
-  damping_requested = false;    // fix tlsph/integrate cfl asks again in its init
+  dt_requested = false;    // fix tlsph/integrate cfl asks again in its init
   if (!atom->tag_enable) error->all(FLERR, "Pair tlsph requires atom IDs");
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR, "Pair tlsph requires an atom map: use 'atom_modify map array' before the box");
@@ -618,7 +618,15 @@ void PairTLSPH::refresh_spacing()
 {
   const int nlocal = atom->nlocal;
   l0_local.resize(nlocal);
-  for (int i = 0; i < nlocal; i++) l0_local[i] = spacing(state->state[i][Col::VOL0], domain->dimension);
+  bond_min.resize(nlocal);
+  for (int i = 0; i < nlocal; i++) {
+    l0_local[i] = bond_min[i] = spacing(state->state[i][Col::VOL0], domain->dimension);
+    const double *bd = state->bond[i];
+    for (int p = 0; p < state->npartner[i]; p++) {
+      const double *dX = bd + p * NBOND + BCol::B_DX;
+      bond_min[i] = std::min(bond_min[i], std::sqrt(dX[0] * dX[0] + dX[1] * dX[1] + dX[2] * dX[2]));
+    }
+  }
   spacing_stale = false;
 }
 
@@ -991,6 +999,11 @@ bool PairTLSPH::constitutive(int i, const Kinematics &k, bool advance, Constitut
   Mat3 U;
   if (!(J > 0.0) || !polar_decomposition(k.F, c.R, U)) return false;
   const Mat3 Finv = k.F.inverse();
+  // the stretch of the CFL length: sqrt(3 / sum 1/lambda_k^2) over the principal stretches
+  // (|F^-1|^2 = tr C^-1), at most 1; for a neighbourhood flattened to lambda along one
+  // direction about sqrt(3) lambda: an isotropic set of gradients g pushed forward to the
+  // current configuration, F^-T g, is that much longer in the mean square
+  c.stretch = std::min(1.0, std::sqrt(3.0 / Finv.squaredNorm()));
   const double vol0 = st[Col::VOL0];
   const double p_eos = pressure(i, J);
   c.J = J;
@@ -1045,7 +1058,7 @@ void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, c
   const int *jl = state->jlocal[i];
   const double *bd = state->bond[i];
   const double dt = update->dt, vol0 = st[i][Col::VOL0], J = c.J;
-  const bool damp_dt = damping_requested;
+  const bool damp_dt = dt_requested;
   const double h = m.skr * l0_local[i];
   // viscosity of this side, scaled by the switch where the type asks for it
   const double vsw = ((FL & VISC) && m.visc_switch) ? viscosity_switch(c.L, m.c0, h) : 1.0;
@@ -1122,12 +1135,16 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
       bad.push_back(atom->tag[i]);
       continue;    // no stress force from an inverted particle; counted and reported
     }
-    // CFL limit of this particle: spacing / (dilatational speed + |v|)
+    // CFL limit of this particle: spacing / (dilatational speed + |v|), the spacing its
+    // shortest reference bond (at most l0) times its stretch (constitutive): material
+    // flattened along one direction (an impact face, the layers under a die) brings its
+    // particles closer than l0 while det F stays near 1, and its stiffest mode is that
+    // much faster; a reset there makes the closer arrangement the reference
     const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
-    dtmin = std::min(dtmin, l0 / (m.c0 + vi.norm()));
+    dtmin = std::min(dtmin, bond_min[i] * c.stretch / (m.c0 + vi.norm()));
     Mat3 damp = Mat3::Zero();
     bond_forces<FL>(i, k, c, sep.data(), rel.data(), advance, damp);
-    if ((FL & (VISC | HG)) && damping_requested)
+    if ((FL & (VISC | HG)) && dt_requested)
       dtdamp = std::min(dtdamp, damping_dt_limit(damp, rmass ? rmass[i] : mass[atom->type[i]]));
 
     if ((FL & FAIL) && !gone.empty()) {    // the bonds act this step, then separate
@@ -1318,5 +1335,5 @@ void PairTLSPH::read_restart_settings(FILE *fp)
 
 double PairTLSPH::memory_usage()
 {
-  return (double) (hgforce.capacity() + l0_local.capacity()) * sizeof(double);
+  return (double) (hgforce.capacity() + l0_local.capacity() + bond_min.capacity()) * sizeof(double);
 }

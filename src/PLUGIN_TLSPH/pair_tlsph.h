@@ -42,9 +42,9 @@ class PairTLSPH : public Pair {
 
   // energy tallies (FixTLSPHState::Tally), kept every step once compute tlsph/energy asks
   void request_tally() { tally_requested = 1; }
-  double stable_dt() const { return dt_crit; }    // this rank's CFL limit l0/(c + |v|)
+  double stable_dt() const { return dt_crit; }    // this rank's CFL limit l/(c + |v|)
   double damping_dt() const { return dt_damp; }   // this rank's limit of the damping forces
-  void request_damping_dt() { damping_requested = true; }    // measured only when asked
+  void request_dt_limits() { dt_requested = true; }    // measured only when asked
   bool has_damping() const;    // some type has viscosity or hourglass control
   FixTLSPHState *state;
 
@@ -87,7 +87,7 @@ class PairTLSPH : public Pair {
   bool seed_hg;    // this force computation built the partners (no last hourglass force)
   std::vector<double> hgforce;    // hourglass force on local and ghost atoms, this step (3)
   double dt_crit, dt_damp;
-  bool damping_requested;    // a CFL-adaptive integrator uses damping_dt (reset at init)
+  bool dt_requested;    // a CFL-adaptive integrator uses damping_dt (reset at init)
   int maxwarn;
   double cut_factor;                  // ghost cutoff / support radius
   std::vector<double> hmax_type;      // largest support radius per type
@@ -102,6 +102,7 @@ class PairTLSPH : public Pair {
   struct Constitutive {    // Eq. 10-11, 19-25
     TLSPH::Mat3 R, L, s, A;    // rotation, velocity gradient, unrotated deviator, V P
     double J, e;               // det F, stored elastic energy (where an output asks)
+    double stretch;            // the CFL length's stretch, sqrt(3 / tr C^-1), at most 1
   };
   template <int FL>
   void kinematics(int i, Kinematics &, TLSPH::Vec3 *sep, TLSPH::Vec3 *rel,
@@ -128,6 +129,7 @@ class PairTLSPH : public Pair {
   void report_bad(const std::vector<tagint> &, const char *);
   double support_radius(int i) const;
   std::vector<double> l0_local;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
+  std::vector<double> bond_min;    // its shortest reference bond, at most l0 (the CFL length)
   bool spacing_stale;
   void refresh_spacing();
   bool consistency_on;          // some type has the volume-consistency penalty
