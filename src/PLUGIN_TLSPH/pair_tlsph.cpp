@@ -362,7 +362,10 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     domain->unmap(x[i], atom->image[i], unwrap);
     for (int k = 0; k < 3; k++) st[i][Col::X0 + k] = unwrap[k];
   }
-  report_bad(few, "too few partners for a kernel correction (pseudo-inverse used)");
+  report_bad(few, "too few partners for a kernel correction (pseudo-inverse used: their F "
+                  "measures no stretch off their partners' plane or line and can invert; "
+                  "their supports widened to at most 0.8 x cut_factor x the support radius, and a larger "
+                  "pair_style tlsph cut_factor gives them more room)");
   state->built = 1;
   resolve_partners();
 }

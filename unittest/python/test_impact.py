@@ -1,7 +1,10 @@
 """A fast impact on a rigid die at the default adaptive time step (fix tlsph/integrate
 cfl 0.3): a soft, hardening bar (sigma_y 0.1 GPa, H 0.1 GPa, the paper's viscosity and
-hourglass settings) hits a flat fix tlsph/die at 500 m/s, without resets, and flattens to
-about twice its radius at the impact face.
+hourglass settings) hits a flat fix tlsph/die at 500 m/s and flattens to about twice its
+radius at the impact face; without resets (cut_factor 3 for the stretched bonds) and with
+fix tlsph/reset up 0.5 (cut_factor 2.5: room for the widened supports of the flattened
+rim, whose partners otherwise end up in a plane at a reset; with cut_factor 1.5 their F
+lost its rank and the bar blew up, measured).
 
 Oracles:
 - no particle inverts (det F > 0 everywhere, no "det F <= 0" warning) and none is lost;
@@ -23,7 +26,7 @@ from conftest import lmp
 L0 = 0.5
 
 
-def impact_script(t_end, v=500.0):
+def impact_script(t_end, v=500.0, cut=3.0, reset=""):
     return f"""
 units si
 dimension 3
@@ -38,12 +41,13 @@ create_box 1 box
 region bar cylinder z 0 0 2 0 12 units box
 create_atoms 1 region bar
 mass 1 {7.85e-6 * L0 ** 3}
-pair_style tlsph cut_factor 3
+pair_style tlsph cut_factor {cut}
 pair_coeff 1 1 rho0 7.85e-6 E 210 nu 0.3 skr 2.01 strength j2 0.1 0.1 viscosity 0.6 0 hourglass 10
 fix state all tlsph/state
 displace_atoms all move 0 0 0.3 units box
 fix die all tlsph/die plane.stl stiffness 80
 velocity all set 0 0 -{v}
+{reset}
 fix int all tlsph/integrate cfl 0.3
 compute dg all tlsph/defgrad
 compute jmin all reduce min c_dg[10]
@@ -56,20 +60,25 @@ run 100000 upto every 50 "if '$(time) > {t_end}' then quit"
 """
 
 
+SCENES = {"no_resets": dict(cut=3.0), "resets": dict(cut=2.5, reset="fix reset all tlsph/reset up 0.5")}
+
+
 @pytest.fixture(scope="module")
 def impacts(tmp_path_factory):
     out = {}
-    for ranks in (1, 2):
-        d = tmp_path_factory.mktemp(f"impact{ranks}")
-        stlgen.write_ascii(d / "plane.stl", stlgen.plane())
-        run = lmp(impact_script(0.02), d, np_ranks=ranks)
-        out[ranks] = (run.out, np.loadtxt(d / "hist.txt"))
+    for scene, args in SCENES.items():
+        for ranks in (1, 2):
+            d = tmp_path_factory.mktemp(f"impact_{scene}_{ranks}")
+            stlgen.write_ascii(d / "plane.stl", stlgen.plane())
+            run = lmp(impact_script(0.02, **args), d, np_ranks=ranks)
+            out[scene, ranks] = (run.out, np.loadtxt(d / "hist.txt"))
     return out
 
 
 @pytest.mark.parametrize("ranks", [1, 2])
-def test_fast_impact_inverts_no_particle_and_keeps_its_energy(impacts, ranks):
-    out, h = impacts[ranks]
+@pytest.mark.parametrize("scene", list(SCENES))
+def test_fast_impact_inverts_no_particle_and_keeps_its_energy(impacts, scene, ranks):
+    out, h = impacts[scene, ranks]
     t, jmin, balance, atoms, zmax, foot = h.T
     assert "det F <= 0" not in out
     assert t[-1] > 0.02
@@ -77,11 +86,13 @@ def test_fast_impact_inverts_no_particle_and_keeps_its_energy(impacts, ranks):
     assert np.all(atoms == atoms[0])
     e0 = balance[0]
     assert np.abs(balance - e0).max() < 0.02 * e0, np.abs(balance - e0).max() / e0
-    # measured: the bar from 12.3 to 8.0 mm long, its foot from 2.0 to 4.2 mm
+    # measured (both scenes): the bar from 12.3 to 8.0 mm long, its foot from 2.0 to 4.2 mm
+    assert "pseudo-inverse" not in out
     assert zmax[-1] < 0.7 * zmax[0], zmax[-1]
     assert foot[-1] > 1.8 * foot[0], foot[-1]
 
 
-def test_fast_impact_shape_does_not_depend_on_the_rank_count(impacts):
-    a, b = impacts[1][1][-1], impacts[2][1][-1]
+@pytest.mark.parametrize("scene", list(SCENES))
+def test_fast_impact_shape_does_not_depend_on_the_rank_count(impacts, scene):
+    a, b = impacts[scene, 1][1][-1], impacts[scene, 2][1][-1]
     assert abs(a[4] - b[4]) < 1e-3 * a[4] and abs(a[5] - b[5]) < 1e-3 * a[5], (a, b)
