@@ -1,6 +1,6 @@
 """A fast impact on a rigid die at the default adaptive time step (fix tlsph/integrate
 cfl 0.3): a soft, hardening bar (sigma_y 0.1 GPa, H 0.1 GPa, the paper's viscosity and
-hourglass settings) hits a flat fix tlsph/die at 500 m/s and flattens to about twice its
+hourglass settings) hits a flat fix tlsph/die at 250 m/s and flattens to about twice its
 radius at the impact face; without resets (cut_factor 3 for the stretched bonds) and with
 fix tlsph/reset up 0.5 (cut_factor 2.5: room for the widened supports of the flattened
 rim, whose partners otherwise end up in a plane at a reset; with cut_factor 1.5 their F
@@ -26,7 +26,7 @@ from conftest import lmp
 L0 = 0.5
 
 
-def impact_script(t_end, v=500.0, cut=3.0, reset=""):
+def impact_script(t_end, v=250.0, cut=3.0, reset=""):
     return f"""
 units si
 dimension 3
@@ -46,7 +46,7 @@ pair_coeff 1 1 rho0 7.85e-6 E 210 nu 0.3 skr 2.01 strength j2 0.1 0.1 viscosity 
 fix state all tlsph/state
 displace_atoms all move 0 0 0.3 units box
 fix die all tlsph/die plane.stl stiffness 80
-velocity all set 0 0 -{v}
+velocity all set 0 0 -{v} units box
 {reset}
 fix int all tlsph/integrate cfl 0.3
 compute dg all tlsph/defgrad

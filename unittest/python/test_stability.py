@@ -1,6 +1,7 @@
 """Hard non-forging cases stay numerically stable, with numbers.
 
-Cases: a steel bar hitting a rigid STL die at 300 m/s, a tension bar pulled to separation
+Cases: a steel bar hitting a rigid STL die at 300 m/s, a soft bar hitting it at 250 m/s
+(a Taylor impact, with and without reference resets), a tension bar pulled to separation
 (pair_coeff failure stretch), an elastic body vibrating freely, a spinning free body, and
 an upsetting at the edges of the documented parameter ranges (skr 1.5, reset up 0.8,
 hourglass 0, viscosity q1 0). Each reports: NaN/Inf, particles lost, particles with det F
@@ -162,7 +163,49 @@ variable econ equal f_low[14]+f_top[14]
     return s, dict(vbound=50.0, external="v_wdie", contact="v_econ", stl=True, resets=True)
 
 
-CASES = {"impact_300ms": impact, "impact_300ms_Ec200": lambda full: impact(full, 200), "tension_separation": tension, "vibration": vibration,
+def taylor(full, resets):
+    # a soft, hardening bar (radius 2 mm, 12 mm long, l0 0.5 mm, sigma_y 0.1 GPa, H 0.1 GPa,
+    # the paper's viscosity and hourglass settings) hits a rigid plane at 250 m/s and
+    # flattens to about twice its radius at the impact face (unittest/python/test_impact.py
+    # for the short version): without resets (cut_factor 3 for the stretched bonds), or
+    # with resets at up 0.5 (cut_factor 2.5, room for the flattened rim's widened
+    # supports); the full version runs to rest, the CI one through the first 5 mm
+    t_end = 0.04 if full else 0.01
+    reset = "fix reset all tlsph/reset up 0.5" if resets else ""
+    s = f"""
+units si
+dimension 3
+boundary s s s
+atom_style atomic
+atom_modify map array
+comm_modify vel yes
+neighbor 0.5 bin
+lattice sc 0.5
+region box block -8 8 -8 8 -1 14 units box
+create_box 1 box
+region bar cylinder z 0 0 2 0 12 units box
+create_atoms 1 region bar
+mass 1 {7.85e-6 * 0.125}
+pair_style tlsph cut_factor {2.5 if resets else 3}
+pair_coeff 1 1 rho0 7.85e-6 E 210 nu 0.3 skr 2.01 strength j2 0.1 0.1 viscosity 0.6 0 hourglass 10
+fix state all tlsph/state
+displace_atoms all move 0 0 0.3 units box
+fix die all tlsph/die plane.stl stiffness 80
+velocity all set 0 0 -250 units box
+{reset}
+fix int all tlsph/integrate cfl 0.3
+variable t equal time
+fix stop all halt 10 v_t > {t_end} error continue
+""" + ENERGY.format(extra="f_die[10] f_die[14]" + (" f_reset[1] f_reset[2]" if resets else "")) + \
+        "thermo 50\nrun 100000\n"
+    if resets:
+        s += "write_dump all custom resets.dump id x y z f_state[24] modify format float %.15g\n"
+    return s, dict(vbound=350.0, external="f_die[10]", contact="f_die[14]", stl=True,
+                   resets=resets)
+
+
+CASES = {"impact_300ms": impact, "taylor_250ms": lambda full: taylor(full, False),
+         "taylor_250ms_resets": lambda full: taylor(full, True), "impact_300ms_Ec200": lambda full: impact(full, 200), "tension_separation": tension, "vibration": vibration,
          "spin": spin, "parameter_edges": edges}
 
 
