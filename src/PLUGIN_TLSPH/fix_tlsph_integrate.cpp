@@ -3,8 +3,8 @@
    Velocity Verlet (Algorithm 1): half kick, drift, forces, half kick. It integrates only
    its group, so stock fixes (fix move, fix setforce, velocity set) can drive subgroups.
    With "cfl S" the step is S times the smallest particle limit l/(c0 + |v|) over all
-   ranks (l: the particle's shortest reference bond times its stretch sqrt(3 / tr C^-1),
-   pair tlsph), and never above the explicit limit of the velocity-damping forces (viscosity,
+   ranks (l: the particle's spacing l0 times its stretch sqrt(3 / tr C^-1), pair tlsph),
+   and never above the explicit limit of the velocity-damping forces (viscosity,
    viscous hourglass; pair tlsph's damping_dt), set at the end of every step for the next.
    A restart file written during a run also holds each atom's force of that step and the
    CFL limit: forces that depend on velocity were evaluated with v(n+1/2) in the step, so

@@ -621,15 +621,7 @@ void PairTLSPH::refresh_spacing()
 {
   const int nlocal = atom->nlocal;
   l0_local.resize(nlocal);
-  bond_min.resize(nlocal);
-  for (int i = 0; i < nlocal; i++) {
-    l0_local[i] = bond_min[i] = spacing(state->state[i][Col::VOL0], domain->dimension);
-    const double *bd = state->bond[i];
-    for (int p = 0; p < state->npartner[i]; p++) {
-      const double *dX = bd + p * NBOND + BCol::B_DX;
-      bond_min[i] = std::min(bond_min[i], std::sqrt(dX[0] * dX[0] + dX[1] * dX[1] + dX[2] * dX[2]));
-    }
-  }
+  for (int i = 0; i < nlocal; i++) l0_local[i] = spacing(state->state[i][Col::VOL0], domain->dimension);
   spacing_stale = false;
 }
 
@@ -1138,13 +1130,12 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
       bad.push_back(atom->tag[i]);
       continue;    // no stress force from an inverted particle; counted and reported
     }
-    // CFL limit of this particle: spacing / (dilatational speed + |v|), the spacing its
-    // shortest reference bond (at most l0) times its stretch (constitutive): material
-    // flattened along one direction (an impact face, the layers under a die) brings its
-    // particles closer than l0 while det F stays near 1, and its stiffest mode is that
-    // much faster; a reset there makes the closer arrangement the reference
+    // CFL limit of this particle: spacing / (dilatational speed + |v|), the spacing l0
+    // times its stretch (constitutive): material flattened along one direction (an impact
+    // face, the layers under a die) brings its particles closer than l0 while det F stays
+    // near 1, and its stiffest mode is that much faster
     const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
-    dtmin = std::min(dtmin, bond_min[i] * c.stretch / (m.c0 + vi.norm()));
+    dtmin = std::min(dtmin, l0 * c.stretch / (m.c0 + vi.norm()));
     Mat3 damp = Mat3::Zero();
     bond_forces<FL>(i, k, c, sep.data(), rel.data(), advance, damp);
     if ((FL & (VISC | HG)) && dt_requested)
@@ -1338,5 +1329,5 @@ void PairTLSPH::read_restart_settings(FILE *fp)
 
 double PairTLSPH::memory_usage()
 {
-  return (double) (hgforce.capacity() + l0_local.capacity() + bond_min.capacity()) * sizeof(double);
+  return (double) (hgforce.capacity() + l0_local.capacity()) * sizeof(double);
 }

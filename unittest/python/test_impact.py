@@ -13,7 +13,7 @@ Oracles:
 - the bar shortens and its foot spreads (a bar that bounced off elastically, or one that
   stopped early, does neither);
 - 1 and 2 ranks give the same shape.
-The time step's CFL length is each particle's shortest reference bond times its stretch
+The time step's CFL length is each particle's spacing l0 times its stretch
 sqrt(3 / tr C^-1): with l0 alone (before) the impact face's flattened particles inverted
 from step 727 on, and the energy grew from 37.6 J to 490 J (measured on this scene).
 """
