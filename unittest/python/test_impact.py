@@ -26,7 +26,8 @@ from conftest import lmp
 L0 = 0.5
 
 
-def impact_script(t_end, v=250.0, cut=3.0, reset=""):
+def bar_impact(v=250.0, cut=3.0, reset=""):
+    """The scene up to its integrator (test_stability.py runs it to rest)."""
     return f"""
 units si
 dimension 3
@@ -49,6 +50,11 @@ fix die all tlsph/die plane.stl stiffness 80
 velocity all set 0 0 -{v} units box
 {reset}
 fix int all tlsph/integrate cfl 0.3
+"""
+
+
+def impact_script(t_end, **scene):
+    return bar_impact(**scene) + f"""
 compute dg all tlsph/defgrad
 compute jmin all reduce min c_dg[10]
 compute e all tlsph/energy

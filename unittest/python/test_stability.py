@@ -49,6 +49,7 @@ import pytest
 
 import stlgen
 from conftest import BUILD, HOST, ROOT, STEEL, header, lmp, read_dump
+from test_impact import bar_impact
 
 FULL = os.environ.get("TLSPH_STABILITY_FULL", "") not in ("", "0")
 RANKS = [1, 2] if FULL else [1]
@@ -171,29 +172,8 @@ def taylor(full, resets):
     # with resets at up 0.5 (cut_factor 2.5, room for the flattened rim's widened
     # supports); the full version runs to rest, the CI one through the first 5 mm
     t_end = 0.04 if full else 0.01
-    reset = "fix reset all tlsph/reset up 0.5" if resets else ""
-    s = f"""
-units si
-dimension 3
-boundary s s s
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-neighbor 0.5 bin
-lattice sc 0.5
-region box block -8 8 -8 8 -1 14 units box
-create_box 1 box
-region bar cylinder z 0 0 2 0 12 units box
-create_atoms 1 region bar
-mass 1 {7.85e-6 * 0.125}
-pair_style tlsph cut_factor {2.5 if resets else 3}
-pair_coeff 1 1 rho0 7.85e-6 E 210 nu 0.3 skr 2.01 strength j2 0.1 0.1 viscosity 0.6 0 hourglass 10
-fix state all tlsph/state
-displace_atoms all move 0 0 0.3 units box
-fix die all tlsph/die plane.stl stiffness 80
-velocity all set 0 0 -250 units box
-{reset}
-fix int all tlsph/integrate cfl 0.3
+    s = bar_impact(cut=2.5 if resets else 3.0,
+                   reset="fix reset all tlsph/reset up 0.5" if resets else "") + f"""
 variable t equal time
 fix stop all halt 10 v_t > {t_end} error continue
 """ + ENERGY.format(extra="f_die[10] f_die[14]" + (" f_reset[1] f_reset[2]" if resets else "")) + \
