@@ -92,7 +92,7 @@ int FixTLSPHIntegrate::setmask()
 void FixTLSPHIntegrate::init()
 {
   pair = PairTLSPH::find(lmp, cfl > 0.0 ? "Fix tlsph/integrate cfl" : nullptr);
-  if (cfl > 0.0) pair->request_dt_limits();
+  if (cfl > 0.0) pair->request_damping_dt();
   if (cfl == 0.0 && pair && pair->has_damping() && comm->me == 0 &&
       !modify->get_fix_by_style("^tlsph/reset$").empty())
     error->warning(FLERR, "Fix tlsph/integrate: fixed time step with fix tlsph/reset and "

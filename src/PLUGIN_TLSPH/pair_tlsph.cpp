@@ -54,7 +54,7 @@ static inline double elastic_energy(const Material &m, const Mat3 &s, double J, 
 PairTLSPH::PairTLSPH(LAMMPS *lmp) :
     Pair(lmp), state(nullptr),
     tripratio(nullptr), bodies_by_molecule(false), list_build(nullptr), tally_requested(0),
-    dt_crit(0.0), dt_damp(1.0e300), dt_requested(false), maxwarn(10), reset_up(0.0),
+    dt_crit(0.0), dt_damp(1.0e300), damping_requested(false), maxwarn(10), reset_up(0.0),
     reset_length(0.0), nmax_trip(0), spacing_stale(true), consistency_on(false)
 {
   single_enable = 0;
@@ -141,7 +141,7 @@ void PairTLSPH::coeff(int narg, char **arg)
 
 void PairTLSPH::init_style()
 {
-  dt_requested = false;    // fix tlsph/integrate cfl asks again in its init
+  damping_requested = false;    // fix tlsph/integrate cfl asks again in its init
   if (!atom->tag_enable) error->all(FLERR, "Pair tlsph requires atom IDs");
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR, "Pair tlsph requires an atom map: use 'atom_modify map array' before the box");
@@ -364,8 +364,8 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
   }
   report_bad(few, "too few partners for a kernel correction (pseudo-inverse used: their F "
                   "measures no stretch off their partners' plane or line and can invert; "
-                  "their supports widened to at most 0.8 x cut_factor x the support radius, and a larger "
-                  "pair_style tlsph cut_factor gives them more room)");
+                  "their supports widened to at most 0.8 x cut_factor x the support radius, "
+                  "and a larger pair_style tlsph cut_factor gives them more room)");
   state->built = 1;
   resolve_partners();
 }
@@ -1053,7 +1053,7 @@ void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, c
   const int *jl = state->jlocal[i];
   const double *bd = state->bond[i];
   const double dt = update->dt, vol0 = st[i][Col::VOL0], J = c.J;
-  const bool damp_dt = dt_requested;
+  const bool damp_dt = damping_requested;
   const double h = m.skr * l0_local[i];
   // viscosity of this side, scaled by the switch where the type asks for it
   const double vsw = ((FL & VISC) && m.visc_switch) ? viscosity_switch(c.L, m.c0, h) : 1.0;
@@ -1138,7 +1138,7 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
     dtmin = std::min(dtmin, l0 * c.stretch / (m.c0 + vi.norm()));
     Mat3 damp = Mat3::Zero();
     bond_forces<FL>(i, k, c, sep.data(), rel.data(), advance, damp);
-    if ((FL & (VISC | HG)) && dt_requested)
+    if ((FL & (VISC | HG)) && damping_requested)
       dtdamp = std::min(dtdamp, damping_dt_limit(damp, rmass ? rmass[i] : mass[atom->type[i]]));
 
     if ((FL & FAIL) && !gone.empty()) {    // the bonds act this step, then separate

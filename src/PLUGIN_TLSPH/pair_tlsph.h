@@ -44,7 +44,7 @@ class PairTLSPH : public Pair {
   void request_tally() { tally_requested = 1; }
   double stable_dt() const { return dt_crit; }    // this rank's CFL limit l/(c + |v|)
   double damping_dt() const { return dt_damp; }   // this rank's limit of the damping forces
-  void request_dt_limits() { dt_requested = true; }    // measured only when asked
+  void request_damping_dt() { damping_requested = true; }    // measured only when asked
   bool has_damping() const;    // some type has viscosity or hourglass control
   FixTLSPHState *state;
 
@@ -87,7 +87,7 @@ class PairTLSPH : public Pair {
   bool seed_hg;    // this force computation built the partners (no last hourglass force)
   std::vector<double> hgforce;    // hourglass force on local and ghost atoms, this step (3)
   double dt_crit, dt_damp;
-  bool dt_requested;    // a CFL-adaptive integrator uses damping_dt (reset at init)
+  bool damping_requested;    // a CFL-adaptive integrator uses damping_dt (reset at init)
   int maxwarn;
   double cut_factor;                  // ghost cutoff / support radius
   std::vector<double> hmax_type;      // largest support radius per type

@@ -26,8 +26,9 @@ from conftest import lmp
 L0 = 0.5
 
 
-def bar_impact(v=250.0, cut=3.0, reset=""):
-    """The scene up to its integrator (test_stability.py runs it to rest)."""
+def bar_impact(t_end, v=250.0, cut=3.0, reset=""):
+    """The scene up to its run, one continuous run that stops past t_end (the output
+    steps are multiples of 50; test_stability.py runs it to rest)."""
     return f"""
 units si
 dimension 3
@@ -50,11 +51,13 @@ fix die all tlsph/die plane.stl stiffness 80
 velocity all set 0 0 -{v} units box
 {reset}
 fix int all tlsph/integrate cfl 0.3
+variable t equal time
+fix stop all halt 50 v_t > {t_end} error continue
 """
 
 
 def impact_script(t_end, **scene):
-    return bar_impact(**scene) + f"""
+    return bar_impact(t_end, **scene) + """
 compute dg all tlsph/defgrad
 compute jmin all reduce min c_dg[10]
 compute e all tlsph/energy
@@ -62,7 +65,7 @@ variable zmax equal bound(all,zmax)
 variable foot equal bound(all,xmax)
 variable balance equal c_e[6]+f_die[15]
 fix h all print 50 "$(time:%.10g) $(c_jmin:%.10g) $(v_balance:%.12g) $(atoms) $(v_zmax:%.10g) $(v_foot:%.10g)" file hist.txt screen no
-run 100000 upto every 50 "if '$(time) > {t_end}' then quit"
+run 100000
 """
 
 

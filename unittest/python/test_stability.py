@@ -49,7 +49,7 @@ import pytest
 
 import stlgen
 from conftest import BUILD, HOST, ROOT, STEEL, header, lmp, read_dump
-from test_impact import bar_impact
+from test_impact import SCENES as IMPACT_SCENES, bar_impact
 
 FULL = os.environ.get("TLSPH_STABILITY_FULL", "") not in ("", "0")
 RANKS = [1, 2] if FULL else [1]
@@ -172,11 +172,9 @@ def taylor(full, resets):
     # with resets at up 0.5 (cut_factor 2.5, room for the flattened rim's widened
     # supports); the full version runs to rest, the CI one through the first 5 mm
     t_end = 0.04 if full else 0.01
-    s = bar_impact(cut=2.5 if resets else 3.0,
-                   reset="fix reset all tlsph/reset up 0.5" if resets else "") + f"""
-variable t equal time
-fix stop all halt 10 v_t > {t_end} error continue
-""" + ENERGY.format(extra="f_die[10] f_die[14]" + (" f_reset[1] f_reset[2]" if resets else "")) + \
+    scene = IMPACT_SCENES["resets" if resets else "no_resets"]
+    extra = "f_die[10] f_die[14]" + (" f_reset[1] f_reset[2]" if resets else "")
+    s = bar_impact(t_end, **scene) + ENERGY.format(extra=extra) + \
         "thermo 50\nrun 100000\n"
     if resets:
         s += "write_dump all custom resets.dump id x y z f_state[24] modify format float %.15g\n"
