@@ -37,6 +37,9 @@ target_compile_definitions(tlsphplugin PRIVATE LAMMPS_SMALLBIG OMPI_SKIP_MPICXX 
 # mismatched host gets to the version guard in tlsph_plugin.cpp instead of failing in dlopen
 target_link_libraries(tlsphplugin PRIVATE MPI::MPI_CXX Eigen3::Eigen)
 target_compile_options(tlsphplugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# the plugin never reads errno: without it a square root is one instruction, and the loops
+# over a particle's bonds that take roots vectorise
+target_compile_options(tlsphplugin PRIVATE -fno-math-errno)
 if(TLSPH_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native TLSPH_HAS_MARCH_NATIVE)

@@ -861,8 +861,9 @@ int PairTLSPH::body_of(int i) const
 bool PairTLSPH::deformation(int i, Mat3 &F) const
 {
   Kinematics k;
-  std::vector<int> none;
-  kinematics<0>(i, k, nullptr, nullptr, none);
+  Bonds none;
+  std::vector<int> gone;
+  kinematics<0>(i, k, none, gone);
   F = k.F;
   return F.determinant() > 0.0;
 }
@@ -935,8 +936,7 @@ double PairTLSPH::hourglass_error(int i, const Mat3 &F) const
 // enabled effects need of its bonds: the separations and relative velocities (VISC, HG),
 // the largest change of a bond's separation (TRIP), the bonds that fail (FAIL)
 template <int FL>
-void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
-                           std::vector<int> &gone) const
+void PairTLSPH::kinematics(int i, Kinematics &k, Bonds &bs, std::vector<int> &gone) const
 {
   using CMap3 = Eigen::Map<const Vec3>;
   // x, v as flat arrays (LAMMPS allocates each as one block): one load less per partner
@@ -947,9 +947,13 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
   const double *bd = state->bond[i];
   double **st = state->state;
   const Material &m = mat[atom->type[i]];
-  // the sums in locals, so that they stay in registers (the compiler cannot tell that k
-  // does not alias x, v or the bond data, and would store them back every bond)
-  Mat3 F = Mat3::Zero(), Fd = Mat3::Zero();
+  // F over Fd as one 6 x 3 sum (x_ij; v_ij) g_ij^T, in locals: its 18 entries fill 9 vector
+  // registers, where two 3 x 3 sums took 12 and did not fit beside the bond's data (the
+  // compiler cannot tell either that k does not alias x, v or the bond data, and would
+  // store the sums back every bond)
+  Eigen::Vector2d FFd[3][3];    // (F_ab, Fd_ab)
+  for (auto &row : FFd)
+    for (auto &e : row) e.setZero();
   double trip2 = 0.0;
   for (int p = 0; p < n; p++) {
     const int j = jl[p];
@@ -957,11 +961,18 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
     const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
     const Vec3 dx = CMap3(x0 + 3 * j) - xi;
     const Vec3 dv = CMap3(v0 + 3 * j) - vi;
-    F.noalias() += dx * g.transpose();
-    Fd.noalias() += dv * g.transpose();
+    for (int a = 0; a < 3; a++) {
+      const Eigen::Vector2d w(dx[a], dv[a]);
+      for (int c = 0; c < 3; c++) FFd[a][c] += w * g[c];
+    }
     if (FL & (VISC | HG)) {
-      sep[p] = dx;
-      rel[p] = dv;
+      bs.sep[p] = dx;
+      bs.rel[p] = dv;
+      bs.r2[p] = dx.squaredNorm();
+    }
+    if (FL & VISC) {
+      bs.vr[p] = dv.dot(dx);
+      bs.mj[p] = atom->rmass ? atom->rmass[j] : atom->mass[atom->type[j]];
     }
     if (FL & (TRIP | FAIL)) {
       const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
@@ -975,9 +986,12 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Vec3 *sep, Vec3 *rel,
       }
     }
   }
-  if (domain->dimension == 2) F(2, 2) = 1.0;
-  k.F = F;
-  k.Fd = Fd;
+  for (int a = 0; a < 3; a++)
+    for (int c = 0; c < 3; c++) {
+      k.F(a, c) = FFd[a][c][0];
+      k.Fd(a, c) = FFd[a][c][1];
+    }
+  if (domain->dimension == 2) k.F(2, 2) = 1.0;
   k.trip2 = trip2;
 }
 
@@ -1041,12 +1055,10 @@ bool PairTLSPH::constitutive(int i, const Kinematics &k, bool advance, Constitut
 // damp gets sum_j c_ij e_ij (x) e_ij of the velocity-damping forces where the time step
 // limit is measured
 template <int FL>
-void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, const Vec3 *sep,
-                            const Vec3 *rel, bool advance, Mat3 &damp)
+void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, Bonds &bs,
+                            bool advance, Mat3 &damp)
 {
   const Material &m = mat[atom->type[i]];
-  const double *rmass = atom->rmass, *mass = atom->mass;
-  const int *type = atom->type;
   double *f0 = atom->f[0];
   double **st = state->state;
   const int n = state->npartner[i];
@@ -1062,6 +1074,14 @@ void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, c
   // 1e-3, the switch MACHDYN uses), then the viscous form; or elastic throughout
   const bool hg_plastic = !m.hg_elastic && st[i][Col::EPSP] > HG_PLASTIC_STRAIN;
   const double hgc = 0.25 * m.Hg * vol0 * (hg_plastic ? m.rho0 * m.c0 : m.E);
+  if (FL & VISC) {    // the viscosity's scalars first, in a loop without branches (vectorised)
+    const double vol = J * vol0, c0 = m.c0, *r2 = bs.r2.data(), *vr = bs.vr.data(),
+                 *mj = bs.mj.data();
+    double *visc = bs.visc.data(), *rate = bs.rate.data();
+    for (int p = 0; p < n; p++)
+      visc[p] = viscosity_factor(r2[p], vr[p], bd[p * NBOND + BCol::B_DW], h, vol, mj[p], c0, q1,
+                                 q2, rate[p]);
+  }
   Vec3 fi = Vec3::Zero();
   for (int p = 0; p < n; p++) {
     const int j = jl[p];
@@ -1069,24 +1089,20 @@ void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, c
     const Vec3 g(b[BCol::B_G], b[BCol::B_G + 1], b[BCol::B_G + 2]);
     Vec3 fij = c.A * g;    // Eq. 12, this side's term
     if (FL & (VISC | HG)) {
-      const Vec3 &dx = sep[p], &dv = rel[p];
+      const Vec3 &dx = bs.sep[p], &dv = bs.rel[p];
       const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
-      const double r2 = dx.squaredNorm();
       if (FL & VISC) {
-        const double mj = rmass ? rmass[j] : mass[type[j]];
-        double rate = 0.0;
-        const Vec3 fv = viscosity_force(dx, dv, r2, b[BCol::B_DW], h, J * vol0, mj, m.c0,
-                                        q1, q2, damp_dt ? &rate : nullptr);
+        const Vec3 fv = bs.visc[p] * dx;
         fij += fv;
         if ((FL & OUT) && advance) state->tally.viscous += dt * fv.dot(dv);
-        if (damp_dt) damp += rate * dx * dx.transpose();
+        if (damp_dt) damp += bs.rate[p] * dx * dx.transpose();
       }
       if (FL & HG) {
         double rate = 0.0;
         const Vec3 fh = hg_plastic
-            ? hourglass_viscous_force(k.Fd, dX, dx, dv, r2, hgc * b[BCol::B_WL],
+            ? hourglass_viscous_force(k.Fd, dX, dx, dv, bs.r2[p], hgc * b[BCol::B_WL],
                                       damp_dt ? &rate : nullptr)
-            : hourglass_force(k.F, dX, dx, r2, hgc * b[BCol::B_WL]);
+            : hourglass_force(k.F, dX, dx, bs.r2[p], hgc * b[BCol::B_WL]);
         fij += fh;
         if (damp_dt && hg_plastic) damp += rate * dx * dx.transpose();
         if (FL & OUT)    // for its work (tally_hourglass_work)
@@ -1112,7 +1128,8 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
   std::vector<tagint> bad;
   std::vector<int> gone;
   // this particle's bond separations and relative velocities, gathered once per step
-  std::vector<Vec3> sep((FL & (VISC | HG)) ? state->maxpartner : 0), rel(sep.size());
+  Bonds bs;
+  if (FL & (VISC | HG)) bs.resize(state->maxpartner);
 
   Kinematics k;
   Constitutive c;
@@ -1120,7 +1137,7 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
     if (!(mask[i] & gbit) || state->npartner[i] == 0 || !these[atom->type[i]]) continue;
     const Material &m = mat[atom->type[i]];
     if (FL & FAIL) gone.clear();
-    kinematics<FL>(i, k, sep.data(), rel.data(), gone);
+    kinematics<FL>(i, k, bs, gone);
     const double l0 = l0_local[i];
     if (FL & TRIP) {
       const double hsup = m.skr * l0;
@@ -1137,7 +1154,7 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
     const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
     dtmin = std::min(dtmin, l0 * c.stretch / (m.c0 + vi.norm()));
     Mat3 damp = Mat3::Zero();
-    bond_forces<FL>(i, k, c, sep.data(), rel.data(), advance, damp);
+    bond_forces<FL>(i, k, c, bs, advance, damp);
     if ((FL & (VISC | HG)) && damping_requested)
       dtdamp = std::min(dtdamp, damping_dt_limit(damp, rmass ? rmass[i] : mass[atom->type[i]]));
 

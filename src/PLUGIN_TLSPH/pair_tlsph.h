@@ -104,13 +104,22 @@ class PairTLSPH : public Pair {
     double J, e;               // det F, stored elastic energy (where an output asks)
     double stretch;            // the CFL length's stretch, sqrt(3 / tr C^-1), at most 1
   };
+  struct Bonds {    // what the velocity-dependent effects need of the bonds of the particle in hand
+    std::vector<TLSPH::Vec3> sep, rel;    // x_j - x_i, v_j - v_i
+    std::vector<double> r2, vr, mj;       // |x_ij|^2, v_ij . x_ij, the partner's mass
+    std::vector<double> visc, rate;       // the viscosity's factor along x_ij, its damping rate
+    void resize(int n)
+    {
+      for (auto *v : {&sep, &rel}) v->resize(n);
+      for (auto *v : {&r2, &vr, &mj, &visc, &rate}) v->resize(n);
+    }
+  };
   template <int FL>
-  void kinematics(int i, Kinematics &, TLSPH::Vec3 *sep, TLSPH::Vec3 *rel,
-                  std::vector<int> &gone) const;
+  void kinematics(int i, Kinematics &, Bonds &, std::vector<int> &gone) const;
   template <int FL> bool constitutive(int i, const Kinematics &, bool advance, Constitutive &);
   template <int FL>
-  void bond_forces(int i, const Kinematics &, const Constitutive &, const TLSPH::Vec3 *sep,
-                   const TLSPH::Vec3 *rel, bool advance, TLSPH::Mat3 &damp);
+  void bond_forces(int i, const Kinematics &, const Constitutive &, Bonds &, bool advance,
+                   TLSPH::Mat3 &damp);
   template <size_t... FL> static constexpr auto eval_table(std::index_sequence<FL...>);
   void break_bonds(int i, const std::vector<int> &gone);
   double fracture_energy(int i, const TLSPH::Mat3 &s, double e) const;

@@ -10,6 +10,7 @@
 
 #include "tlsph_tensor.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace TLSPH {
@@ -22,17 +23,27 @@ namespace TLSPH {
 // With rate, also its damping rate over r^2 for the step limit, for every bond: the force
 // on i per unit approach speed along the bond (the tangent in the q2 term) over r^2,
 // 0.5 vol_i m_j (q1 c + 2 q2 abs(eta)) h abs(dw) / (r (r^2 + 0.01 h^2)).
+// The same force as a factor along the bond, f = s dx, from the bond's scalars alone
+// (vr = dv . dx): without branches, so that a loop over a particle's bonds vectorises;
+// the root and division are evaluated for receding pairs too, and their factor is 0.
+inline double viscosity_factor(double r2, double vr, double dw, double h, double vol_i,
+                               double mj, double c, double q1, double q2, double &rate)
+{
+  const double r = std::sqrt(r2), inv = 1.0 / ((r2 + 0.01 * h * h) * r);
+  const double eta_r = h * std::min(vr, 0.0) * inv;    // eta_ij of Eq. 14, over r
+  const double half = 0.5 * vol_i * mj * dw;
+  rate = -half * (q1 * c - 2.0 * q2 * eta_r * r) * h * inv;
+  return half * (-q1 * c + q2 * eta_r * r) * eta_r;
+}
+
 inline Vec3 viscosity_force(const Vec3 &dx, const Vec3 &dv, double r2, double dw, double h,
                             double vol_i, double mj, double c, double q1, double q2,
                             double *rate = nullptr)
 {
-  const double vr = dv.dot(dx);
-  if (vr >= 0.0 && !rate) return Vec3::Zero();
-  const double r = std::sqrt(r2), inv = 1.0 / ((r2 + 0.01 * h * h) * r);
-  const double eta_r = vr < 0.0 ? h * vr * inv : 0.0;    // eta_ij of Eq. 14, over r
-  const double half = 0.5 * vol_i * mj * dw;
-  if (rate) *rate = -half * (q1 * c - 2.0 * q2 * eta_r * r) * h * inv;
-  return (half * (-q1 * c + q2 * eta_r * r) * eta_r) * dx;
+  double rt;
+  const double s = viscosity_factor(r2, dv.dot(dx), dw, h, vol_i, mj, c, q1, q2, rt);
+  if (rate) *rate = rt;
+  return s * dx;
 }
 
 // Viscosity switch: the volumetric share of particle i's rate of deformation D = sym(L),
