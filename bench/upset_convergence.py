@@ -3,7 +3,8 @@ shrink with the particle spacing l0?
 
 The scene of unittest/python/test_die_upsetting.py (cylinder radius 6 mm, height 6 mm,
 steel sigma = 0.5 + 0.002 eps GPa, flat STL dies, the upper one at 20 m/s,
-`fix tlsph/die ... surface yes`, `fix tlsph/reset up 0.25` unless --up, cfl 0.3) with the
+`fix tlsph/die ... surface yes`, `fix tlsph/reset up 0.25` unless --up or --no-resets, cfl
+0.3, pair_style tlsph's cut_factor 1.5 unless --cut-factor) with the
 forging settings (viscosity 0.6 switch, hourglass 1, consistency 0.3), run to 50 % height reduction
 at each l0 and friction coefficient mu. The die force F is compared at 10-50 % reduction
 with F_ref = ratio(reduction) sigma(ln(h0/h)) A0 h0 / h, A0 = particles per layer x l0^2:
@@ -13,6 +14,7 @@ Writes OUT/upset_convergence.json (F / F_ref - 1 at 10-50 % reduction, the reduc
 which the reference was reset, the wall and CPU time of each run) and prints a markdown table.
 
     TLSPH_BUILD_DIR=... python bench/upset_convergence.py --l0 0.75 0.5 --mu 0.3 0 --out /tmp/uc
+    ... --no-resets --cut-factor 3     (the reference kept: bonds stretch to 2-3 supports)
 """
 import argparse
 import json
@@ -34,7 +36,8 @@ METHOD = "viscosity 0.6 0.0 switch hourglass 1 consistency 0.3"
 REDUCTIONS = (0.10, 0.15, 0.20, 0.30, 0.40, 0.50)
 
 
-def scene(l0, mu, up):
+def scene(l0, mu, up, cut=1.5):
+    """up None: no reference resets"""
     # steps: about 1400 per mm of stroke at l0 0.75 (the test's 1800 for 1.3 mm), scaled with
     # 1/l0 and doubled; fix halt ends the run just past 50 % reduction
     steps = int(2 * 1400 * STROKE * 0.75 / l0)
@@ -53,17 +56,18 @@ region cyl cylinder z 0 0 {RADIUS} -0.01 {HEIGHT - l0 + 0.01} units box
 create_atoms 1 region cyl
 displace_atoms all move 0 0 {l0 / 2} units box
 mass 1 {7.7e-6 * l0 ** 3}
-pair_style tlsph
+pair_style tlsph cut_factor {cut}
 pair_coeff 1 1 {STEEL} skr 2.01 strength j2 {SIGMA_Y} {H} {METHOD}
 fix state all tlsph/state
 fix low all tlsph/die plane.stl {die}
 fix top all tlsph/die plane.stl translate 0 0 {HEIGHT} {die} velocity 0 0 -{SPEED} stroke {STROKE}
 fix int all tlsph/integrate cfl 0.3
-fix reset all tlsph/reset up {up}
+{"" if up is None else f"fix reset all tlsph/reset up {up}"}
+variable nr equal {0 if up is None else "f_reset[1]"}
 variable h equal {HEIGHT}+f_top[6]
 variable F equal f_top[3]
 fix avg all ave/time {every} 10 {10 * every} v_h v_F
-fix p all print {10 * every} "$(f_avg[1]:%.12g) $(f_avg[2]:%.12g) $(f_reset[1])" file force.txt screen no
+fix p all print {10 * every} "$(f_avg[1]:%.12g) $(f_avg[2]:%.12g) $(v_nr)" file force.txt screen no
 fix stop all halt {10 * every} v_h <= {0.49 * HEIGHT:.4g} error continue
 thermo 1000
 run {steps}
@@ -71,11 +75,22 @@ write_dump all custom final.dump id x y z
 """
 
 
-def measure(l0, mu, up, work, fe):
+def fe_solution(mu):
+    """(reduction, F h / (sigma V)) of bench/upset_reference.json at mu, from 0; None if
+    there is none"""
+    ref = json.loads((ROOT / "bench" / "upset_reference.json").read_text())["table"]
+    rows = [r for r in ref if r["mu"] == mu and not r["cap"]]
+    if not rows:
+        return None
+    return (np.r_[0.0, [r["reduction"] for r in rows]],
+            np.r_[1.0, [r["ratio_quoted"] for r in rows]])
+
+
+def measure(l0, mu, up, work, fe, cut=1.5):
     work.mkdir(parents=True, exist_ok=True)
     stlgen.write_binary(work / "plane.stl", stlgen.plane(half=20.0, n=4))
     t, cpu = time.time(), resource.getrusage(resource.RUSAGE_CHILDREN).ru_utime
-    run = lmp(scene(l0, mu, up), work, timeout=4 * 3600)
+    run = lmp(scene(l0, mu, up, cut), work, timeout=4 * 3600)
     wall, cpu = time.time() - t, resource.getrusage(resource.RUSAGE_CHILDREN).ru_utime - cpu
     n = int(next(l.split()[1] for l in run.out.splitlines() if l.startswith("Created")
                  and l.split()[-1] == "atoms"))
@@ -84,7 +99,7 @@ def measure(l0, mu, up, work, fe):
     h, F, resets = np.loadtxt(work / "force.txt")[1:].T
     red = 1 - h / HEIGHT
     err = F / (np.interp(red, *fe) * (SIGMA_Y + H * np.log(HEIGHT / h)) * A0 * HEIGHT / h) - 1
-    return dict(l0=l0, mu=mu, up=up, particles=n, layers=layers, wall_s=round(wall, 1),
+    return dict(l0=l0, mu=mu, up=up, cut_factor=cut, particles=n, layers=layers, wall_s=round(wall, 1),
                 cpu_s=round(cpu, 1),
                 max_reduction=float(red.max()),
                 reset_at=[round(float(r), 3) for r in red[1:][np.diff(resets) > 0]],
@@ -97,18 +112,19 @@ def main():
     ap.add_argument("--l0", type=float, nargs="+", default=[0.75, 0.5])
     ap.add_argument("--mu", type=float, nargs="+", default=[0.3, 0.0])
     ap.add_argument("--up", type=float, default=0.25, help="fix tlsph/reset threshold")
+    ap.add_argument("--no-resets", action="store_true", help="no fix tlsph/reset")
+    ap.add_argument("--cut-factor", type=float, default=1.5, help="pair_style tlsph cut_factor")
     ap.add_argument("--out", type=Path, default=Path("/tmp/upset_convergence"))
     args = ap.parse_args()
-    ref = json.loads((ROOT / "bench" / "upset_reference.json").read_text())["table"]
     results = []
     for mu in args.mu:
-        rows = [r for r in ref if r["mu"] == mu and not r["cap"]]
-        if not rows:
+        fe = fe_solution(mu)
+        if fe is None:
             sys.exit(f"no finite-element solution for mu {mu}")
-        fe = (np.r_[0.0, [r["reduction"] for r in rows]],
-              np.r_[1.0, [r["ratio_quoted"] for r in rows]])
         for l0 in args.l0:
-            results.append(measure(l0, mu, args.up, args.out / f"l0_{l0}_mu_{mu}", fe))
+            up = None if args.no_resets else args.up
+            results.append(measure(l0, mu, up, args.out / f"l0_{l0}_mu_{mu}", fe,
+                                   args.cut_factor))
             (args.out / "upset_convergence.json").write_text(json.dumps(results, indent=1))
     print("| l0 | mu | particles | " + " | ".join(f"{r:.0%}" for r in REDUCTIONS)
           + " | wall s | CPU s |")

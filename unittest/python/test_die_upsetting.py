@@ -199,6 +199,22 @@ def test_surface_load_with_high_friction_follows_the_finite_element_solution(tmp
     assert window.sum() >= 8 and np.abs(ratio - 1).max() < 0.05, ratio
 
 
+def test_high_friction_to_half_height_without_resets_follows_the_finite_element_solution(tmp_path):
+    # mu 0.3 to 50 % height reduction with the forging settings (bench/upset_convergence.py's
+    # scene) and the reference kept: the bonds of the barrelling cylinder stretch to about
+    # two supports, so pair_style tlsph cut_factor 3. With resets (up 0.25) the force falls
+    # 6-22 % below the solution past 30 % reduction (doc/forming-theory.md); without resets
+    # at the default cut_factor 1.5 the run stops near 35 % with bonds past the ghost
+    # cutoff. At l0 1 mm (678 particles), measured against the solution at 10, 15, 20, 30,
+    # 40, 50 %: -1.9, -2.1, -1.6, +0.6, +4.3, -2.0 %
+    sys.path.insert(0, str(ROOT / "bench"))
+    import upset_convergence as uc
+    r = uc.measure(1.0, 0.3, None, tmp_path, uc.fe_solution(0.3), cut=3.0)
+    assert r["max_reduction"] > 0.5, r
+    err = np.array(list(r["error"].values()), dtype=float)
+    assert np.abs(err).max() < 0.06, r["error"]
+
+
 def test_half_height_upsetting_with_resets_keeps_volume_force_and_little_dissipation(tmp_path):
     # the forging settings (viscosity with the volumetric switch, hourglass control 1,
     # the volume-consistency penalty, surface loads) through 50 % height reduction with

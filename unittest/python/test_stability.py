@@ -322,6 +322,18 @@ def test_forging_full_stroke(name):
         assert dl["punch_shank_force_kN"] < 1.0, dl
 
 
+@pytest.mark.skipif(not FULL, reason="the half-height upsetting at l0 0.75 runs only in make stability")
+def test_upsetting_with_friction_to_half_height_without_resets(tmp_path):
+    # test_die_upsetting.py's check at l0 1 mm, here at 0.75 mm (bench/upset_convergence.py,
+    # mu 0.3, no resets, cut_factor 3): within 5 % of the finite-element solution at 10, 15,
+    # 20, 30, 40, 50 % reduction (measured -1.4, -1.9, -1.6, -0.8, -1.8, -4.2 %)
+    sys.path.insert(0, str(ROOT / "bench"))
+    import upset_convergence as uc
+    r = uc.measure(0.75, 0.3, None, tmp_path, uc.fe_solution(0.3), cut=3.0)
+    assert r["max_reduction"] > 0.5, r
+    assert np.abs(np.array(list(r["error"].values()), dtype=float)).max() < 0.05, r["error"]
+
+
 def test_fracture_work_continues_across_restart(tmp_path):
     # the tension bar's fracture work (compute tlsph/energy column 7) is written to the
     # restart file by fix tlsph/state and continued: a run continued from step 1000 (after
