@@ -600,6 +600,7 @@ void PairTLSPH::compute(int eflag, int vflag)
   // the step's loop, instantiated for exactly the effects a type asks for: one pass per
   // distinct set over the particles of those types, so a type pays only for its own
   dt_crit = dt_damp = 1.0e300;
+  if (consistency_on) F_step.assign(atom->nlocal, Mat3::Zero());    // det 0 where eval skips
   if (fl & OUT) state->tally.elastic = 0.0;
   if ((fl & OUT) && (any & HG)) hgforce.assign(3 * (atom->nlocal + atom->nghost), 0.0);
   static constexpr auto table = eval_table(std::make_index_sequence<32>{});
@@ -695,9 +696,10 @@ void PairTLSPH::consistency_forces()
     const Material &m = mat[atom->type[i]];
     if (!(mask[i] & gbit)) continue;
     cfac[2 * i + 1] = support_radius(i);
-    Mat3 F, Q;
+    Mat3 Q;
+    const Mat3 &F = F_step[i];    // the step's, as deformation(i) would give it
     double phi, phi_aff;
-    if (m.consistency <= 0.0 || state->npartner[i] == 0 || !deformation(i, F) ||
+    if (m.consistency <= 0.0 || state->npartner[i] == 0 || !(F.determinant() > 0.0) ||
         !consistency_sums(i, F, firstneigh[i], numneigh[i], phi, phi_aff, &Q))
       continue;
     const double C = st[i][Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
@@ -1138,6 +1140,7 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
     const Material &m = mat[atom->type[i]];
     if (FL & FAIL) gone.clear();
     kinematics<FL>(i, k, bs, gone);
+    if (consistency_on) F_step[i] = k.F;
     const double l0 = l0_local[i];
     if (FL & TRIP) {
       const double hsup = m.skr * l0;

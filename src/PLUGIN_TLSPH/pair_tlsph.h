@@ -138,6 +138,7 @@ class PairTLSPH : public Pair {
   void report_bad(const std::vector<tagint> &, const char *);
   double support_radius(int i) const;
   std::vector<double> l0_local;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
+  std::vector<TLSPH::Mat3> F_step;    // the step's F per local particle, for the consistency forces
   bool spacing_stale;
   void refresh_spacing();
   bool consistency_on;          // some type has the volume-consistency penalty
