@@ -949,10 +949,10 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Bonds &bs, std::vector<int> &go
   const double *bd = state->bond[i];
   double **st = state->state;
   const Material &m = mat[atom->type[i]];
-  // F over Fd as one 6 x 3 sum (x_ij; v_ij) g_ij^T, in locals: its 18 entries fill 9 vector
-  // registers, where two 3 x 3 sums took 12 and did not fit beside the bond's data (the
-  // compiler cannot tell either that k does not alias x, v or the bond data, and would
-  // store the sums back every bond)
+  // F and Fd summed in locals as nine pairs (F_ab, Fd_ab), one vector register each: two
+  // 3 x 3 sums did not fit the registers beside the bond's data and were spilled every
+  // bond (and in k the compiler, which cannot tell that k does not alias x, v or the bond
+  // data, would store them back every bond)
   Eigen::Vector2d FFd[3][3];    // (F_ab, Fd_ab)
   for (auto &row : FFd)
     for (auto &e : row) e.setZero();

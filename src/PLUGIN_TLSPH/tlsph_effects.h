@@ -23,9 +23,10 @@ namespace TLSPH {
 // With rate, also its damping rate over r^2 for the step limit, for every bond: the force
 // on i per unit approach speed along the bond (the tangent in the q2 term) over r^2,
 // 0.5 vol_i m_j (q1 c + 2 q2 abs(eta)) h abs(dw) / (r (r^2 + 0.01 h^2)).
-// The same force as a factor along the bond, f = s dx, from the bond's scalars alone
-// (vr = dv . dx): without branches, so that a loop over a particle's bonds vectorises;
-// the root and division are evaluated for receding pairs too, and their factor is 0.
+// viscosity_factor gives that force as a factor along the bond, f = s dx, from the bond's
+// scalars alone (vr = dv . dx): without branches, so that a loop over a particle's bonds
+// vectorises; the root and division are evaluated for receding pairs too, and their
+// factor is 0. viscosity_force is the force itself.
 inline double viscosity_factor(double r2, double vr, double dw, double h, double vol_i,
                                double mj, double c, double q1, double q2, double &rate)
 {

@@ -14,7 +14,6 @@ particles' surface points (fix tlsph/die surface yes) every layer carries the sa
 the cylinder stays straight, the force is exact on average, and with friction it follows
 the slab estimate.
 """
-import json
 import sys
 
 import numpy as np
@@ -22,6 +21,9 @@ import pytest
 
 import stlgen
 from conftest import ROOT, STEEL, lmp, read_dump
+
+sys.path.insert(0, str(ROOT / "bench"))
+import upset_convergence as uc    # noqa: E402  the finite-element solution and its scene
 
 L0 = 0.75
 SIGMA_Y, H = 0.5, 0.002
@@ -184,10 +186,7 @@ def test_surface_load_with_high_friction_follows_the_finite_element_solution(tmp
     # interface sticks near the centre, where the slab method takes the friction stress as
     # mu p). Against that solution the force is within 5 % over 10-20 % reduction
     # (measured -2.8 to -2.5 %; against the slab estimate -6.6 to -6.4 %)
-    ref = json.loads((ROOT / "bench" / "upset_reference.json").read_text())
-    rows = [r for r in ref["table"] if r["mu"] == 0.3 and not r["cap"]]
-    red = np.array([0.0] + [r["reduction"] for r in rows])
-    fe_ratio = np.array([1.0] + [r["ratio_quoted"] for r in rows])
+    red, fe_ratio = uc.fe_solution(0.3)
     r = upset(tmp_path, radius=6.0, height=6.0, mu=0.3, stroke=1.3, steps=1800, die="surface yes",
               extra="fix reset all tlsph/reset up 0.25")
     h, F, A0, h0 = r["h"], r["F"], r["A0"], r["h0"]
@@ -207,8 +206,6 @@ def test_high_friction_to_half_height_without_resets_follows_the_finite_element_
     # at the default cut_factor 1.5 the run stops near 35 % with bonds past the ghost
     # cutoff. At l0 1 mm (678 particles), measured against the solution at 10, 15, 20, 30,
     # 40, 50 %: -1.9, -2.1, -1.6, +0.6, +4.3, -2.0 %
-    sys.path.insert(0, str(ROOT / "bench"))
-    import upset_convergence as uc
     r = uc.measure(1.0, 0.3, None, tmp_path, uc.fe_solution(0.3), cut=3.0)
     assert r["max_reduction"] > 0.5, r
     err = np.array(list(r["error"].values()), dtype=float)
