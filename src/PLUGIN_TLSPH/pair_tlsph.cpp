@@ -228,7 +228,7 @@ double PairTLSPH::support_radius(int i) const
 
 void PairTLSPH::build_partners(const std::vector<char> *only)
 {
-  spacing_stale = true;    // V0 changes here (first build, resets)
+  spacing_stale = near.stale = true;    // V0 changes here (first build, resets)
   double **x = atom->x;
   int *mask = atom->mask;
   tagint *tag = atom->tag;
@@ -688,19 +688,34 @@ void PairTLSPH::consistency_forces()
   forward_reference();
   cfac.assign(2 * (size_t) atom->nmax, 0.0);    // per atom: P, support radius
   std::vector<Mat3> AQ(atom->nlocal, Mat3::Zero());
-  const int inum = list->inum, *ilist = list->ilist, *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  const int inum = list->inum, *ilist = list->ilist;
+  if (neighbor->ago == 0 || near.xbuild.size() < 3 * (size_t) nall) {
+    near.xbuild.resize(3 * (size_t) nall);
+    for (int j = 0; j < nall; j++)
+      for (int d = 0; d < 3; d++) near.xbuild[3 * j + d] = x[j][d];
+    near.stale = true;
+  }
+  if (near.j.size() != (size_t) atom->nlocal) near.stale = true;
+  if (near.stale) {
+    near.h.resize(nall);
+    for (int j = 0; j < nall; j++) near.h[j] = (mask[j] & gbit) ? support_radius(j) : 0.0;
+    near.j.resize(atom->nlocal);
+    near.F.resize(atom->nlocal);
+    near.slack2.assign(atom->nlocal, -1.0);
+  }
   double energy = 0.0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const Material &m = mat[atom->type[i]];
     if (!(mask[i] & gbit)) continue;
-    cfac[2 * i + 1] = support_radius(i);
+    cfac[2 * i + 1] = near.h[i];
     Mat3 Q;
     const Mat3 &F = F_step[i];    // the step's, as deformation(i) would give it
+    const bool sums = m.consistency > 0.0 && state->npartner[i] > 0 && F.determinant() > 0.0;
+    if (near.stale || (sums && !((F - near.F[i]).squaredNorm() < near.slack2[i])))
+      consistency_near(i, sums ? &F : nullptr);
     double phi, phi_aff;
-    if (m.consistency <= 0.0 || state->npartner[i] == 0 || !(F.determinant() > 0.0) ||
-        !consistency_sums(i, F, firstneigh[i], numneigh[i], phi, phi_aff, &Q))
+    if (!sums || !consistency_sums(i, F, near.j[i].data(), near.j[i].size(), phi, phi_aff, &Q))
       continue;
     const double C = st[i][Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
     const double k = m.consistency * m.K * st[i][Col::VOL0];
@@ -717,9 +732,7 @@ void PairTLSPH::consistency_forces()
     if (!(mask[i] & gbit)) continue;
     const double pi = cfac[2 * i], hi = cfac[2 * i + 1], vi = st[i][Col::VOL0];
     Vec3 fi = Vec3::Zero();
-    for (int jj = 0; jj < numneigh[i]; jj++) {    // through phi: central pair forces
-      const int j = firstneigh[i][jj] & NEIGHMASK;
-      if (j >= nall || !(mask[j] & gbit)) continue;
+    for (const int j : near.j[i]) {    // through phi: central pair forces
       const double pj = cfac[2 * j], hj = cfac[2 * j + 1];
       if (pi == 0.0 && pj == 0.0) continue;
       const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
@@ -741,8 +754,44 @@ void PairTLSPH::consistency_forces()
       }
     for (int d = 0; d < 3; d++) f[i][d] += fi[d];
   }
+  near.stale = false;
   if (tally_requested) state->tally.elastic += energy;
   if (eflag_global) eng_vdwl += energy;
+}
+
+// The neighbours of i that can enter its consistency sums or pair forces before the next
+// reneighbouring, in the order of the neighbour list (so that the sums are the same as over
+// the whole list): those within max(h_i, h_j) + skin of i at the last neighbour build (a
+// pair that comes within max(h_i, h_j) before the next build was within that distance at
+// this one) and, with i's F, those that F moves within 1.1 h_i. An excluded j stays outside
+// h_i under any F' with |F' - F| < (|F X_ij| - h_i) / |X_ij|; the smallest such bound is the
+// slack, past which i's neighbours are chosen again.
+void PairTLSPH::consistency_near(int i, const Mat3 *F)
+{
+  const int gbit = state->groupbit, *mask = atom->mask;
+  const int *jlist = list->firstneigh[i], jnum = list->numneigh[i];
+  const double *xb = near.xbuild.data(), hi = near.h[i], skin = neighbor->skin;
+  const Vec3 Xi(xref.data() + 3 * (size_t) i), xi(xb + 3 * (size_t) i);
+  auto &out = near.j[i];
+  out.clear();
+  double slack = 1.0e300;
+  for (int jj = 0; jj < jnum; jj++) {
+    const int j = jlist[jj] & NEIGHMASK;
+    if (!(mask[j] & gbit)) continue;
+    const double reach = std::max(hi, near.h[j]) + skin;
+    bool keep = (Vec3(xb + 3 * (size_t) j) - xi).squaredNorm() < reach * reach;
+    if (F) {
+      const Vec3 dX = Vec3(xref.data() + 3 * (size_t) j) - Xi;
+      const double ra = (*F * dX).norm(), rX = dX.norm();
+      if (ra < 1.1 * hi)
+        keep = true;
+      else if (!keep)
+        slack = std::min(slack, (ra - hi) / rX);
+    }
+    if (keep) out.push_back(j);
+  }
+  if (F) near.F[i] = *F;
+  near.slack2[i] = F ? slack * slack : -1.0;
 }
 
 int PairTLSPH::pack_forward_comm(int n, int *ids, double *buf, int, int *)
@@ -1349,5 +1398,10 @@ void PairTLSPH::read_restart_settings(FILE *fp)
 
 double PairTLSPH::memory_usage()
 {
-  return (double) (hgforce.capacity() + l0_local.capacity()) * sizeof(double);
+  double bytes = (double) (hgforce.capacity() + l0_local.capacity() + cfac.capacity() +
+                           xref.capacity() + near.slack2.capacity() + near.xbuild.capacity() +
+                           near.h.capacity()) * sizeof(double);
+  bytes += (double) (F_step.capacity() + near.F.capacity()) * sizeof(Mat3);
+  for (const auto &js : near.j) bytes += sizeof(js) + (double) js.capacity() * sizeof(int);
+  return bytes;
 }

@@ -144,6 +144,16 @@ class PairTLSPH : public Pair {
   bool consistency_on;          // some type has the volume-consistency penalty
   std::vector<double> cfac;     // per local and ghost atom: consistency factor P, support radius
   std::vector<double> xref;     // per local and ghost atom: reference position X0 (3)
+  // the neighbours that can enter a particle's consistency sums or pair forces until the
+  // next reneighbouring (consistency_near), with what they were chosen from
+  struct Near {
+    std::vector<std::vector<int>> j;    // per local atom, in neighbour-list order
+    std::vector<TLSPH::Mat3> F;         // the F the affine part was chosen with
+    std::vector<double> slack2;         // |F - that F|^2 below which it still holds (< 0: none)
+    std::vector<double> xbuild, h;      // positions at the last reneighboring (3), supports
+    bool stale = true;                  // reneighbored or supports changed since the choice
+  } near;
+  void consistency_near(int i, const TLSPH::Mat3 *F);
   enum { FAILED, CONSISTENCY, REFERENCE } comm_mode = FAILED;    // forward comm
   void consistency_forces();
 };

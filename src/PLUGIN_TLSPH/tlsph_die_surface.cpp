@@ -291,11 +291,19 @@ static double smooth_step(double t)
   return t * t * (3.0 - 2.0 * t);
 }
 
-static double behind(const DieSurface::Contact &b, const DieSurface::Contact &c, double R)
+// P(b, c) and P(c, b) from one separation d = c.cp - b.cp (the other way it is -d, of the
+// same length)
+static void behind_both(const DieSurface::Contact &b, const DieSurface::Contact &c, double R,
+                        double &pbc, double &pcb)
 {
   const Vec3 d = c.cp - b.cp;
   const double len = d.norm();
-  return len > 1.0e-12 * R ? 1.0 - smooth_step(b.n.dot(d) / (len * SIN_ELEVATION)) : 1.0;
+  if (!(len > 1.0e-12 * R)) {
+    pbc = pcb = 1.0;
+    return;
+  }
+  pbc = 1.0 - smooth_step(b.n.dot(d) / (len * SIN_ELEVATION));
+  pcb = 1.0 - smooth_step(-c.n.dot(d) / (len * SIN_ELEVATION));
 }
 
 static double cone(const DieSurface::Contact &b, const DieSurface::Contact &c)
@@ -343,17 +351,28 @@ void DieSurface::find_contacts(const Vec3 &p, double R, std::vector<Contact> &ca
         smooth_step((R - cand[k].dist) / (TIE * R));
   S.assign(n * n, 0.0);
   for (int j = 0; j < n; j++)
-    for (int k = 0; k < n; k++) {
-      if (j == k || e[j] == 0.0) continue;
-      const double pjk = behind(cand[j], cand[k], R);
-      if (pjk > 0.0) S[j * n + k] = pjk * (1.0 - behind(cand[k], cand[j], R));
+    for (int k = j + 1; k < n; k++) {
+      if (e[j] == 0.0 && e[k] == 0.0) continue;
+      double pjk, pkj;
+      behind_both(cand[j], cand[k], R, pjk, pkj);
+      if (e[j] != 0.0 && pjk > 0.0) S[j * n + k] = pjk * (1.0 - pkj);
+      if (e[k] != 0.0 && pkj > 0.0) S[k * n + j] = pkj * (1.0 - pjk);
     }
-  for (int sweep = 0; sweep < SWEEPS_MAX; sweep++) {    // v, kept in weight
+  // the shadows on each face, (b, S(b, c)) by face c, b in order (the sweeps visit only these)
+  std::vector<int> &first = shadow_first_;
+  std::vector<std::pair<int, double>> &on = shadow_on_;
+  first.assign(n + 1, 0);
+  on.clear();
+  for (int k = 0; k < n; k++) {
+    for (int j = 0; j < n; j++)
+      if (S[j * n + k] > 0.0) on.emplace_back(j, S[j * n + k]);
+    first[k + 1] = on.size();
+  }
+  for (int sweep = 0; sweep < SWEEPS_MAX && !on.empty(); sweep++) {    // v, kept in weight
     double change = 0.0;
     for (int k = 0; k < n; k++) {
       double v = 1.0;
-      for (int j = 0; j < n; j++)
-        if (S[j * n + k] > 0.0) v *= 1.0 - cand[j].weight * S[j * n + k];
+      for (int q = first[k]; q < first[k + 1]; q++) v *= 1.0 - cand[on[q].first].weight * on[q].second;
       change = std::max(change, std::abs(v - cand[k].weight));
       cand[k].weight = v;
     }
@@ -369,6 +388,15 @@ void DieSurface::find_contacts(const Vec3 &p, double R, std::vector<Contact> &ca
     accepted.push_back(cand[k]);
     accepted.back().weight = own / sum;
   }
+}
+
+double DieSurface::clearance(const Vec3 &p, double reach) const
+{
+  double d = reach;
+  index_.query(p, reach, [&](const TriangleIndex::Triangle &t) {
+    d = std::min(d, (p - closest_point_on_triangle(p, t.a, t.b, t.c)).norm());
+  });
+  return d;
 }
 
 double DieSurface::memory_usage() const

@@ -51,6 +51,9 @@ class DieSurface {
   // within R
   void find_contacts(const Vec3 &p, double R, std::vector<Contact> &cand,
                      std::vector<Contact> &accepted) const;
+  // distance from p to the nearest indexed face, if one is nearer than reach, else reach
+  // (reach at most the margin given to cover())
+  double clearance(const Vec3 &p, double reach) const;
   // d nf / d p of a contact that find_contacts returned (surface load only): how its
   // smoothed normal turns as the centre moves and the closest point slides over the
   // face or along an edge; zero on a crease (where nf is the closest-point direction)
@@ -75,6 +78,8 @@ class DieSurface {
   TriangleIndex index_;                            // this rank's triangles
   Vec3 index_lo_ = Vec3::Constant(1.0e300), index_hi_ = Vec3::Constant(-1.0e300);
   mutable std::vector<double> share_, shadow_;    // find_contacts' scratch
+  mutable std::vector<int> shadow_first_;
+  mutable std::vector<std::pair<int, double>> shadow_on_;
 
   void smooth_normals(const std::vector<std::vector<int>> &,
                       const std::vector<std::array<int, 3>> &);
