@@ -12,8 +12,8 @@ particles, dies, die motion and time step; compared with the analytic frictionle
 F = sigma_y(eps) A0 h0/h.
 
 pipe: the quick seamless-pipe case (examples/forging/pipe) in MACHDYN, same billet lattice,
-container and punch STLs (made by examples/forging/pipe/case.py, subdivided into small
-triangles and written as ASCII STL for smd/wall_surface), punch speed profile as the plugin
+container and punch surfaces (the polygons of examples/forging/pipe/case.py, remeshed
+into small triangles and written as ASCII STL for smd/wall_surface), punch speed profile as the plugin
 (a staircase of it), no friction, no reference update. It runs until the stroke, a LAMMPS
 error, or --cpu-limit seconds of CPU time; compared with the plugin's reference run in
 build/forging/pipe-quick (force_stroke.csv, summary.json), which this script does not run.

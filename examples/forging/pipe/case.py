@@ -67,12 +67,7 @@ def make_dies(outdir, l0):
     placed where the run starts: container bottom at z = 0, punch nose touching the
     billet top. Returns {die: trimesh} of the working surfaces."""
     hb = vars_for(l0)["HB"]
-    cup = (fg.mf.Manifold.cylinder(HC + WALL, RC + WALL, circular_segments=128)
-           .translate((0, 0, -WALL))
-           - fg.mf.Manifold.cylinder(HC + 1.0, RC, circular_segments=128))
-    container = fg.working_surface(
-        cup, lambda c, n: (np.hypot(c[:, 0], c[:, 1]) < RC + 1e-6) & (c[:, 2] > -1e-6)
-        & (c[:, 2] < HC - 1e-6))
+    container = container_surface()
     # punch: revolve the (r, z) profile: a quarter-circle nose, the land, a 45 degree step
     # to the relieved shank
     a = np.linspace(0, np.pi / 2, 9)
@@ -82,13 +77,52 @@ def make_dies(outdir, l0):
                          [RP - RELIEF, LP], [0, LP]])
     punch = fg.revolve(profile, segments=96).translate((0, 0, hb + 2 * GAP))
     punch = fg.to_trimesh(punch)
-    # split the long wall strips of the cylinder into <= 2 mm facets: the die map (and so
-    # the die-fill fraction) has the resolution of the mesh
-    v, f = fg.trimesh.remesh.subdivide_to_size(container.vertices, container.faces, 2.0)
-    container = fg.trimesh.Trimesh(v, f)
     fg.save_stl(container, outdir / "container.stl")
     fg.save_stl(punch, outdir / "punch.stl")
     return {"container": container, "punch": punch}
+
+
+def container_surface(segments=128, facet=2.0):
+    """The container's working surface, its normals into the cavity: the wall a
+    segments-gon of radius RC in rows at most facet high, the bottom in rings facet apart
+    (about facet x 1 mm facets, the outer ring the wall's). The die map (and so the die-fill
+    fraction) has the resolution of these facets, and a particle's contact search finds a
+    few of them (a mesh refined in every direction gives it tens, each costing it time)."""
+    rows = int(np.ceil(HC / facet))
+    rings = int(np.ceil(RC / facet))
+    verts, faces = [[0.0, 0.0, 0.0]], []
+    ring = [0]    # vertex indices of the previous ring (the centre)
+    for k in range(1, rings + 1):
+        r = RC * k / rings
+        n = segments if k == rings else max(6, int(np.ceil(2 * np.pi * r / 1.0)))
+        a = 2 * np.pi * np.arange(n) / n
+        cur = list(range(len(verts), len(verts) + n))
+        verts += np.c_[r * np.cos(a), r * np.sin(a), np.zeros(n)].tolist()
+        # zip the two rings by angle: always advance along the one whose next vertex
+        # comes first (from the centre, along the new ring only)
+        m = len(ring)
+        pa = 2 * np.pi * np.arange(m + 1) / m
+        pb = np.r_[a, 2 * np.pi]
+        i, j = (m if m == 1 else 0), 0
+        while i < m or j < n:
+            if i < m and (j == n or pa[i + 1] <= pb[j + 1]):
+                faces.append([ring[i], cur[j % n], ring[(i + 1) % m]])
+                i += 1
+            else:
+                faces.append([ring[i % m], cur[j], cur[(j + 1) % n]])
+                j += 1
+        ring = cur
+    for row in range(1, rows + 1):    # the wall, row by row up from the bottom's outer ring
+        z = HC * row / rows
+        cur = list(range(len(verts), len(verts) + segments))
+        a = 2 * np.pi * np.arange(segments) / segments
+        verts += np.c_[RC * np.cos(a), RC * np.sin(a), np.full(segments, z)].tolist()
+        for j in range(segments):
+            b0, b1, t0, t1 = ring[j], ring[(j + 1) % segments], cur[j], cur[(j + 1) % segments]
+            faces += [[b0, t1, b1], [b0, t0, t1]]
+        ring = cur
+    mesh = fg.trimesh.Trimesh(np.array(verts), np.array(faces), process=False)
+    return mesh
 
 
 def flash_fraction(pos, l0):
