@@ -308,11 +308,11 @@ def test_forging_full_stroke(name):
     if name == "pipe":
         # against forming theory: the punch force holds a plateau over the second half of
         # the stroke within 10 % of the empirical backward-extrusion estimate (measured
-        # -6.6 to -5.5 %) and within 5 % of the axisymmetric finite-element solution
-        # (bench/extrusion_reference.py; measured +0.4 to +1.7 %), and the extruded wall is
-        # free above the working zone (its radial
-        # pressure 4-20 mm above the punch face below a fifth of the flow stress;
-        # measured 0.011-0.065 GPa) with the shank behind the punch's land untouched
+        # -7.5 to -3.8 %) and within 5 % of the axisymmetric finite-element solution
+        # (bench/extrusion_reference.py; measured -0.5 to +3.4 %, both at the pipe's cfl
+        # 0.6), and the extruded wall is free above the working zone (its radial pressure
+        # 4-20 mm above the punch face below a fifth of the flow stress; measured
+        # 0.013-0.060 GPa) with the shank behind the punch's land untouched
         th, dl = s["against_theory"], s["die_loads"]
         assert all(abs(r - 1) < 0.10 for r in th["second_half_over_estimate"]), th
         assert all(abs(r - 1) < 0.05 for r in th["second_half_over_finite_element"]), th
