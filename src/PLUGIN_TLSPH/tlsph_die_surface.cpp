@@ -390,15 +390,6 @@ void DieSurface::find_contacts(const Vec3 &p, double R, std::vector<Contact> &ca
   }
 }
 
-double DieSurface::clearance(const Vec3 &p, double reach) const
-{
-  double d = reach;
-  index_.query(p, reach, [&](const TriangleIndex::Triangle &t) {
-    d = std::min(d, (p - closest_point_on_triangle(p, t.a, t.b, t.c)).norm());
-  });
-  return d;
-}
-
 double DieSurface::memory_usage() const
 {
   double bytes = (double) mesh_.faces.size() * (sizeof(mesh_.faces[0]) + sizeof(double));

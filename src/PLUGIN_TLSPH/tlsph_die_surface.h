@@ -51,9 +51,6 @@ class DieSurface {
   // within R
   void find_contacts(const Vec3 &p, double R, std::vector<Contact> &cand,
                      std::vector<Contact> &accepted) const;
-  // distance from p to the nearest indexed face, if one is nearer than reach, else reach
-  // (reach at most the margin given to cover())
-  double clearance(const Vec3 &p, double reach) const;
   // d nf / d p of a contact that find_contacts returned (surface load only): how its
   // smoothed normal turns as the centre moves and the closest point slides over the
   // face or along an edge; zero on a crease (where nf is the closest-point direction)
