@@ -686,7 +686,7 @@ void PairTLSPH::consistency_forces()
   const int nall = atom->nlocal + atom->nghost, gbit = state->groupbit, *mask = atom->mask;
   state->forward_volume();    // V0 of the ghosts
   forward_reference();
-  cfac.assign(2 * (size_t) atom->nmax, 0.0);    // per atom: P, support radius
+  cfac.assign(atom->nmax, 0.0);    // per atom: P (the supports are near.h)
   std::vector<Mat3> AQ(atom->nlocal, Mat3::Zero());
   const int inum = list->inum, *ilist = list->ilist;
   if (neighbor->ago == 0 || near.xbuild.size() < 3 * (size_t) nall) {
@@ -708,7 +708,6 @@ void PairTLSPH::consistency_forces()
     const int i = ilist[ii];
     const Material &m = mat[atom->type[i]];
     if (!(mask[i] & gbit)) continue;
-    cfac[2 * i + 1] = near.h[i];
     Mat3 Q;
     const Mat3 &F = F_step[i];    // the step's, as deformation(i) would give it
     const bool sums = m.consistency > 0.0 && state->npartner[i] > 0 && F.determinant() > 0.0;
@@ -719,7 +718,7 @@ void PairTLSPH::consistency_forces()
       continue;
     const double C = st[i][Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
     const double k = m.consistency * m.K * st[i][Col::VOL0];
-    cfac[2 * i] = k * excess * C / phi;
+    cfac[i] = k * excess * C / phi;
     AQ[i] = (k * excess * C / phi_aff) * Q;
     energy += 0.5 * k * excess * excess;
     if (eflag_atom) eatom[i] += 0.5 * k * excess * excess;
@@ -730,10 +729,10 @@ void PairTLSPH::consistency_forces()
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (!(mask[i] & gbit)) continue;
-    const double pi = cfac[2 * i], hi = cfac[2 * i + 1], vi = st[i][Col::VOL0];
+    const double pi = cfac[i], hi = near.h[i], vi = st[i][Col::VOL0];
     Vec3 fi = Vec3::Zero();
     for (const int j : near.j[i]) {    // through phi: central pair forces
-      const double pj = cfac[2 * j], hj = cfac[2 * j + 1];
+      const double pj = cfac[j], hj = near.h[j];
       if (pi == 0.0 && pj == 0.0) continue;
       const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
       const double r2 = dx.squaredNorm(), hmax = std::max(pi > 0.0 ? hi : 0.0, pj > 0.0 ? hj : 0.0);
@@ -802,11 +801,8 @@ int PairTLSPH::pack_forward_comm(int n, int *ids, double *buf, int, int *)
     return 3 * n;
   }
   if (comm_mode == CONSISTENCY) {
-    for (int k = 0; k < n; k++) {
-      buf[2 * k] = cfac[2 * ids[k]];
-      buf[2 * k + 1] = cfac[2 * ids[k] + 1];
-    }
-    return 2 * n;
+    for (int k = 0; k < n; k++) buf[k] = cfac[ids[k]];
+    return n;
   }
   for (int k = 0; k < n; k++) buf[k] = state->state[ids[k]][Col::FAILED];
   return n;
@@ -819,7 +815,7 @@ void PairTLSPH::unpack_forward_comm(int n, int first, double *buf)
     return;
   }
   if (comm_mode == CONSISTENCY) {
-    for (int k = 0; k < 2 * n; k++) cfac[2 * (size_t) first + k] = buf[k];
+    for (int k = 0; k < n; k++) cfac[first + k] = buf[k];
     return;
   }
   for (int k = 0; k < n; k++) state->state[first + k][Col::FAILED] = buf[k];

@@ -142,7 +142,7 @@ class PairTLSPH : public Pair {
   bool spacing_stale;
   void refresh_spacing();
   bool consistency_on;          // some type has the volume-consistency penalty
-  std::vector<double> cfac;     // per local and ghost atom: consistency factor P, support radius
+  std::vector<double> cfac;     // per local and ghost atom: consistency factor P
   std::vector<double> xref;     // per local and ghost atom: reference position X0 (3)
   // the neighbours that can enter a particle's consistency sums or pair forces until the
   // next reneighbouring (consistency_near), with what they were chosen from

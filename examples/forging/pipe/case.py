@@ -43,7 +43,7 @@ RP, RNOSE = 7.0, 1.0         # punch radius, nose radius
 LAND, RELIEF = 2.0, 0.5      # punch land above the nose, radial relief of the shank behind it
 HB = 15.0                    # billet height
 STROKE = 11.0                # punch travel
-WALL, LP = 5.0, 40.0         # container wall/bottom thickness, punch length
+LP = 40.0                    # punch length
 GAP = 0.05                   # clearance of the billet in the container
 SPEED = 20.0                 # punch speed (m/s), see the docstring (quasi-static check)
 RAMP = 0.5                   # uniform acceleration to SPEED over the first RAMP mm
@@ -115,14 +115,12 @@ def container_surface(segments=128, facet=2.0):
     for row in range(1, rows + 1):    # the wall, row by row up from the bottom's outer ring
         z = HC * row / rows
         cur = list(range(len(verts), len(verts) + segments))
-        a = 2 * np.pi * np.arange(segments) / segments
         verts += np.c_[RC * np.cos(a), RC * np.sin(a), np.full(segments, z)].tolist()
         for j in range(segments):
             b0, b1, t0, t1 = ring[j], ring[(j + 1) % segments], cur[j], cur[(j + 1) % segments]
             faces += [[b0, t1, b1], [b0, t0, t1]]
         ring = cur
-    mesh = fg.trimesh.Trimesh(np.array(verts), np.array(faces), process=False)
-    return mesh
+    return fg.trimesh.Trimesh(np.array(verts), np.array(faces), process=False)
 
 
 def flash_fraction(pos, l0):
