@@ -40,6 +40,9 @@ default) and 0.6, plugin only: wall and CPU time on 2 ranks and the peak punch f
            [--no-tts] [--forging] [--tts-reps N]
   bench.py --tts-only [--forging] [--plugin SO]   only the time to solution, merged into the
                                                   existing summary.json
+  bench.py --scaling-only [--write-doc]   only the communication measurement and weak-scaling
+                            estimate (bench/scaling.py), merged into the existing summary.json;
+                            with --write-doc it rewrites that section of doc/performance.md only
   bench.py --write-doc [--out build/bench]    (re)write doc/performance.md from summary.json
 """
 import argparse
@@ -53,6 +56,9 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import scaling    # noqa: E402  (bench/scaling.py)
 
 ROOT = Path(__file__).resolve().parents[1]
 MIB = 1024.0 * 1024.0
@@ -571,6 +577,8 @@ def write_doc(summary, path):
         L.append("```\n")
     if summary.get("time_to_solution"):
         L += tts_doc(summary["time_to_solution"])
+    if summary.get("weak_scaling"):
+        L += scaling.doc(summary["weak_scaling"])
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     Path(path).write_text("\n".join(L))
 
@@ -1063,6 +1071,27 @@ def run_tts(summary, host, out, a, plugin=None):
     summary["time_to_solution"] = t
 
 
+def run_scaling(summary, out):
+    """bench/scaling.py on the large block with the paper's settings (host pypi, its plugin
+    build), with the quick forging runs found under build/forging for the paper estimate."""
+    print("communication per step on 1, 2, 4 ranks (bench/scaling.py) ...", flush=True)
+    runs = sorted((ROOT / "build" / "forging").glob("*-quick/summary.json"))
+    large = (summary.get("hosts", {}).get("pypi", {}).get("measurements", {})
+             .get("plugin large +hourglass 1 rank"))
+    forging = "strength j2 0.5 0.002 viscosity 0.6 0 switch hourglass 1 consistency 0.3"
+    scenes = {
+        "the paper's settings (q1 0.6, Hg 10)":
+            lambda steps: plugin_input(*LARGE, steps, PLUGIN_EFFECTS[-1][1]),
+        "the forging examples' method surface (viscosity switch, Hg 1, consistency 0.3) and "
+        "a neighbour build every 10 steps":
+            lambda steps: plugin_input(*LARGE, steps, forging).replace(
+                "every 10 delay 0 check yes", "every 10 delay 0 check no")}
+    summary["weak_scaling"] = scaling.measure(
+        out, ROOT / "build" / "pypi", scenes,
+        cutghost=1.5 * 2.01 + 0.5, l0=1.0, face_area=LARGE[0] * LARGE[1], forging_runs=runs,
+        compute_cost=large["us_per_particle_step"] * 1e-6 if large else None)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--hosts", default=None,
@@ -1082,6 +1111,11 @@ def main(argv=None):
     ap.add_argument("--forging", action="store_true",
                     help="time to solution: also the quick pipe at cfl 0.3 and 0.6 (2 ranks, "
                          "minutes); without it an earlier forging result in summary.json is kept")
+    ap.add_argument("--scaling-only", action="store_true",
+                    help="run only the communication measurement and weak-scaling estimate "
+                         "and merge it into OUT/summary.json")
+    ap.add_argument("--no-scaling", action="store_true",
+                    help="skip the communication measurement (an earlier result is kept)")
     ap.add_argument("--tts-reps", type=int, default=1,
                     help="runs per ladder point (minimum CPU time kept)")
     ap.add_argument("--plugin", default=None,
@@ -1091,7 +1125,17 @@ def main(argv=None):
     out = Path(a.out).resolve()
     summary_path = out / "summary.json"
 
-    if a.tts_only:
+    if a.scaling_only:
+        summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}
+        run_scaling(summary, out)
+        out.mkdir(parents=True, exist_ok=True)
+        summary_path.write_text(json.dumps(summary, indent=2) + "\n")
+        print(f"merged weak_scaling into {summary_path}")
+        if a.write_doc:    # this section only; the rest of the doc keeps its measurements
+            scaling.write_section(summary["weak_scaling"], a.doc)
+            print(f"wrote the weak-scaling section of {a.doc}")
+            return 0
+    elif a.tts_only:
         host = (a.hosts or "pypi").split(",")[0]
         summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}
         run_tts(summary, host, out, a)
@@ -1128,6 +1172,10 @@ def main(argv=None):
         old = json.loads(summary_path.read_text()) if summary_path.exists() else {}
         if old.get("time_to_solution"):
             summary["time_to_solution"] = old["time_to_solution"]
+        if old.get("weak_scaling"):
+            summary["weak_scaling"] = old["weak_scaling"]
+        if not a.no_scaling:
+            run_scaling(summary, out)
         if not a.no_tts:
             run_tts(summary, hosts[0], out, a, out / hosts[0] / "plugin" / "tlsphplugin.so")
         out.mkdir(parents=True, exist_ok=True)
