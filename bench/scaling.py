@@ -1,18 +1,21 @@
 """Beyond one machine: what each MPI rank sends per step, measured, and a weak-scaling
 estimate built on it (bench.py's summary key `weak_scaling`, a section of doc/performance.md).
 
-Measured: the benchmark's large block (bench.py's LARGE, the paper's settings q1 0.6, Hg 10)
-on 1, 2 and 4 ranks, each for two run lengths; a preloaded MPI profiling shim
+Measured: the benchmark's large block (bench.py's LARGE) with the paper's settings and with
+the forging examples' method (volume consistency, a neighbour build every 10 steps) on 1, 2
+and 4 ranks, each for two run lengths; a preloaded MPI profiling shim
 (bench/comm_count.c) counts the point-to-point bytes and messages each rank sends and its
 MPI_Allreduce calls, and the difference between the two lengths is the traffic of the steps
 alone (setup and the partner build cancel). LAMMPS's `Nghost` line gives the ghost atoms per
 rank, so the traffic per ghost atom per step follows.
 
 Estimated (a model, stated with its assumptions): a rank holding a cube of n particles in the
-interior of a large decomposition has a ghost shell of thickness r_c (LAMMPS's ghost cutoff:
-the pair cutoff cut_factor x support radius, plus the neighbour skin) on all six sides; its
-step costs n x (the measured compute cost per particle-step) plus the shell's traffic at an
-assumed per-rank bandwidth, an assumed latency per message and per reduction level.
+interior of a large decomposition has a ghost shell on all six sides as thick as the 2-rank
+run measures (the lattice layers within LAMMPS's ghost cutoff: the pair cutoff cut_factor x
+support radius, plus the neighbour skin); its step costs n x (the measured compute cost per
+particle-step) plus the shell's traffic at an assumed per-rank bandwidth, an assumed latency
+per message and per reduction level. The paper's settings give the block table, the forging
+method's traffic the estimate for the forging cases at the paper's resolution.
 """
 import datetime
 import json
@@ -75,8 +78,9 @@ def _run(text, ranks, rundir, plugin, shim):
 
 
 def measure(out, plugin, scenes, cutghost, l0, face_area, forging_runs=None, compute_cost=None):
-    """scenes: {name: input_for_steps}, input_for_steps(steps) -> LAMMPS input; the last
-    scene's traffic enters the model. cutghost, l0 of the scenes (mm), face_area the area
+    """scenes: {name: input_for_steps}, input_for_steps(steps) -> LAMMPS input; the first
+    scene's traffic enters the block model, the last one's the paper-resolution estimate.
+    cutghost, l0 of the scenes (mm), face_area the area
     (mm^2) of the face the 2-rank decomposition cuts (its ghost count over that area is the
     shell's measured thickness, which the model uses); forging_runs:
     summary.json files of quick forging runs for the paper-resolution estimate;
