@@ -1072,8 +1072,10 @@ def run_tts(summary, host, out, a, plugin=None):
 
 
 def run_scaling(summary, out):
-    """bench/scaling.py on the large block with the paper's settings (host pypi, its plugin
-    build), with the quick forging runs found under build/forging for the paper estimate."""
+    """bench/scaling.py on the large block with the paper's settings and with the forging
+    method (host pypi, its plugin build), the compute cost of the model from this summary's
+    1-rank large block, and the quick forging runs found under build/forging for the
+    paper-resolution estimate."""
     print("communication per step on 1, 2, 4 ranks (bench/scaling.py) ...", flush=True)
     runs = sorted((ROOT / "build" / "forging").glob("*-quick/summary.json"))
     large = (summary.get("hosts", {}).get("pypi", {}).get("measurements", {})
