@@ -617,9 +617,7 @@ def instruction_counts(host, outdir, steps=100):
     vg = shutil.which("valgrind")
     if vg is None:
         return None
-    cache = Path(os.environ.get("TLSPH_CACHE", Path.home() / ".cache" / "tlsph"))
-    hosts_env = dict(l.split("=", 1) for l in (cache / "hosts.env").read_text().splitlines()
-                     if "=" in l and not l.startswith("#"))
+    hosts_env = scaling.hosts_env()
     res = {}
     for key, tail in (("left_out", PLUGIN_EFFECTS[1][1]), ("off_by_keyword", DISABLED_TAIL)):
         case = Case(f"instructions {key}", "plugin", host, 1,

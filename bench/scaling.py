@@ -23,6 +23,7 @@ import math
 import os
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,7 +39,8 @@ BEGIN = "<!-- BEGIN GENERATED weak-scaling (bench/scaling.py) -->"
 END = "<!-- END GENERATED weak-scaling -->"
 
 
-def _hosts_env():
+def hosts_env():
+    """The variables tools/setup-hosts.sh wrote for the hosts (hosts.env in the cache)."""
     cache = Path(os.environ.get("TLSPH_CACHE", Path.home() / ".cache" / "tlsph"))
     return dict(l.split("=", 1) for l in (cache / "hosts.env").read_text().splitlines()
                 if "=" in l and not l.startswith("#"))
@@ -46,7 +48,7 @@ def _hosts_env():
 
 def build_shim(out):
     """comm_count.so from bench/comm_count.c with the pypi host's MPI compiler wrapper."""
-    env = _hosts_env()
+    env = hosts_env()
     mpicc = Path(env["PYPI_VENV"]) / "bin" / "mpicc"
     so = out / "comm_count.so"
     subprocess.run([str(mpicc), "-shared", "-fPIC", "-O2", str(ROOT / "bench" / "comm_count.c"),
@@ -154,7 +156,6 @@ def paper_estimate(summaries, traffic, shell):
     cost per particle-step (wall x ranks / particle-steps, the forging outputs and contacts
     included), ranks at PAPER_PER_RANK particles each and the hours at the model's efficiency
     (the ghost shell as thick in units of l0 as the benchmark's, shell)."""
-    import sys
     sys.path.insert(0, str(ROOT / "examples" / "forging"))
     import forging as fg    # the paper's l0 per case
     out = []
