@@ -211,8 +211,9 @@ def doc(w):
     L.append("")
     L.append("A ghost atom's position and velocity forward (6 doubles, `comm_modify vel "
              "yes`) and its force back (3 doubles) make 72 bytes per step; the volume "
-             "consistency forwards its V0, reference position and consistency factor every "
-             "step (5 doubles more), and a neighbour build moves the ghosts and migrating atoms "
+             "consistency forwards its consistency factor every step (1 double more) and the "
+             "ghosts' V0 and reference positions (4 doubles) after each neighbour build or "
+             "reference reset, and a neighbour build moves the ghosts and migrating atoms "
              "anew. The model's compute cost is "
              f"{1e6 * w['compute_s_per_particle_step']:.3f} us per particle-step: "
              + ("the benchmark's large block with the paper's settings on 1 rank, measured "

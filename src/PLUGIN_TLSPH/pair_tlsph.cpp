@@ -600,7 +600,7 @@ void PairTLSPH::compute(int eflag, int vflag)
   // the step's loop, instantiated for exactly the effects a type asks for: one pass per
   // distinct set over the particles of those types, so a type pays only for its own
   dt_crit = dt_damp = 1.0e300;
-  if (consistency_on) F_step.assign(atom->nlocal, Mat3::Zero());    // det 0 where eval skips
+  if (consistency_on) consistency_prepare();
   if (fl & OUT) state->tally.elastic = 0.0;
   if ((fl & OUT) && (any & HG)) hgforce.assign(3 * (atom->nlocal + atom->nghost), 0.0);
   static constexpr auto table = eval_table(std::make_index_sequence<32>{});
@@ -647,7 +647,9 @@ bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnu
 {
   double **x = atom->x, **st = state->state;
   const int gbit = state->groupbit, *mask = atom->mask;
-  const double h = support_radius(i), h2 = h * h, w0 = st[i][Col::VOL0] * kernel.w(0.0, h);
+  const double h = support_radius(i), h2 = h * h;
+  const KernelAt K = kernel.at(h);
+  const double w0 = st[i][Col::VOL0] * K.w(0.0);
   const Vec3 Xi(xref.data() + 3 * (size_t) i);
   phi = phi_aff = w0;
   if (Q) Q->setZero();
@@ -657,13 +659,13 @@ bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnu
     const double vj = st[j][Col::VOL0];
     const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
     const double r2 = dx.squaredNorm();
-    if (r2 < h2) phi += vj * kernel.w(std::sqrt(r2), h);
+    if (r2 < h2) phi += vj * K.w(std::sqrt(r2));
     const Vec3 dX = Vec3(xref.data() + 3 * (size_t) j) - Xi, a = F * dX;
     const double ra2 = a.squaredNorm();
     if (ra2 < h2 && ra2 > 0.0) {
       const double ra = std::sqrt(ra2);
-      phi_aff += vj * kernel.w(ra, h);
-      if (Q) *Q += (vj * kernel.dw(ra, h) / ra) * a * dX.transpose();
+      phi_aff += vj * K.w(ra);
+      if (Q) *Q += (vj * K.dw_over_r(ra)) * a * dX.transpose();
     }
   }
   return phi_aff > 0.0;
@@ -680,15 +682,14 @@ void PairTLSPH::forward_reference()
   comm_mode = FAILED;
 }
 
-void PairTLSPH::consistency_forces()
+// what the consistency terms need before the step's particles are evaluated: whether the
+// neighbours of the consistency sums must be chosen again (a reneighbouring or a reset), and
+// then the ghosts' V0 and X0 (which change only then) and the supports
+void PairTLSPH::consistency_prepare()
 {
-  double **x = atom->x, **f = atom->f, **st = state->state;
+  double **x = atom->x;
   const int nall = atom->nlocal + atom->nghost, gbit = state->groupbit, *mask = atom->mask;
-  state->forward_volume();    // V0 of the ghosts
-  forward_reference();
   cfac.assign(atom->nmax, 0.0);    // per atom: P (the supports are near.h)
-  std::vector<Mat3> AQ(atom->nlocal, Mat3::Zero());
-  const int inum = list->inum, *ilist = list->ilist;
   if (neighbor->ago == 0 || near.xbuild.size() < 3 * (size_t) nall) {
     near.xbuild.resize(3 * (size_t) nall);
     for (int j = 0; j < nall; j++)
@@ -697,32 +698,54 @@ void PairTLSPH::consistency_forces()
   }
   if (near.j.size() != (size_t) atom->nlocal) near.stale = true;
   if (near.stale) {
+    state->forward_volume();    // V0 of the ghosts
+    forward_reference();
     near.h.resize(nall);
     for (int j = 0; j < nall; j++) near.h[j] = (mask[j] & gbit) ? support_radius(j) : 0.0;
     near.j.resize(atom->nlocal);
     near.F.resize(atom->nlocal);
     near.slack2.assign(atom->nlocal, -1.0);
+    near.chosen.assign(atom->nlocal, 0);
   }
-  double energy = 0.0;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const Material &m = mat[atom->type[i]];
-    if (!(mask[i] & gbit)) continue;
-    Mat3 Q;
-    const Mat3 &F = F_step[i];    // the step's, as deformation(i) would give it
-    const bool sums = m.consistency > 0.0 && state->npartner[i] > 0 && F.determinant() > 0.0;
-    if (near.stale || (sums && !((F - near.F[i]).squaredNorm() < near.slack2[i])))
-      consistency_near(i, sums ? &F : nullptr);
-    double phi, phi_aff;
-    if (!sums || !consistency_sums(i, F, near.j[i].data(), near.j[i].size(), phi, phi_aff, &Q))
-      continue;
-    const double C = st[i][Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
-    const double k = m.consistency * m.K * st[i][Col::VOL0];
-    cfac[i] = k * excess * C / phi;
-    AQ[i] = (k * excess * C / phi_aff) * Q;
-    energy += 0.5 * k * excess * excess;
-    if (eflag_atom) eatom[i] += 0.5 * k * excess * excess;
+}
+
+// The volume consistency of particle i at the step's F (eval, before its bond forces): its
+// factor P for the central pair forces (cfac) and its energy; returned A_i Q_i, the force
+// through phi_aff, A_i Q_i g_ik on each partner k and minus their sum on i, which has the form
+// of the stress term A g_ik of i's bonds and is subtracted from that A
+Mat3 PairTLSPH::consistency_stress(int i, const Mat3 &F)
+{
+  const Material &m = mat[atom->type[i]];
+  if (near.stale || !((F - near.F[i]).squaredNorm() < near.slack2[i])) {
+    consistency_near(i, &F);
+    near.chosen[i] = 1;
   }
+  Mat3 Q;
+  double phi, phi_aff;
+  if (!consistency_sums(i, F, near.j[i].data(), near.j[i].size(), phi, phi_aff, &Q))
+    return Mat3::Zero();
+  double *st = state->state[i];
+  const double C = st[Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
+  const double k = m.consistency * m.K * st[Col::VOL0], e = 0.5 * k * excess * excess;
+  cfac[i] = k * excess * C / phi;
+  if (tally_requested) state->tally.elastic += e;
+  if (eflag_global) eng_vdwl += e;
+  if (eflag_atom) eatom[i] += e;
+  return (k * excess * C / phi_aff) * Q;
+}
+
+// the central pair forces of the consistency (through phi), after every particle's factor
+// P is known, the ghosts' included
+void PairTLSPH::consistency_forces()
+{
+  double **x = atom->x, **f = atom->f, **st = state->state;
+  const int gbit = state->groupbit, *mask = atom->mask;
+  const int inum = list->inum, *ilist = list->ilist;
+  if (near.stale)    // the neighbours of the particles that eval did not choose them for
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      if ((mask[i] & gbit) && !near.chosen[i]) consistency_near(i, nullptr);
+    }
   comm_mode = CONSISTENCY;
   comm->forward_comm(this);
   comm_mode = FAILED;
@@ -730,32 +753,23 @@ void PairTLSPH::consistency_forces()
     const int i = ilist[ii];
     if (!(mask[i] & gbit)) continue;
     const double pi = cfac[i], hi = near.h[i], vi = st[i][Col::VOL0];
+    const KernelAt Ki = kernel.at(hi);
     Vec3 fi = Vec3::Zero();
-    for (const int j : near.j[i]) {    // through phi: central pair forces
+    for (const int j : near.j[i]) {
       const double pj = cfac[j], hj = near.h[j];
       if (pi == 0.0 && pj == 0.0) continue;
       const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
       const double r2 = dx.squaredNorm(), hmax = std::max(pi > 0.0 ? hi : 0.0, pj > 0.0 ? hj : 0.0);
       if (r2 >= hmax * hmax) continue;
       const double r = std::sqrt(r2);
-      double c = 0.0;
-      if (pi > 0.0 && r < hi) c += pi * st[j][Col::VOL0] * kernel.dw(r, hi);
-      if (pj > 0.0 && r < hj) c += pj * vi * kernel.dw(r, hj);
-      fi += (c / r) * dx;
+      double c = 0.0;    // (dW/dr) / r of each side, within its support
+      if (pi > 0.0) c += pi * st[j][Col::VOL0] * Ki.dw_over_r(r);
+      if (pj > 0.0 && r < hj) c += pj * vi * kernel.at(hj).dw_over_r(r);
+      fi += c * dx;
     }
-    if (pi > 0.0)    // through phi_aff, that is through F_i: on the partners
-      for (int p = 0; p < state->npartner[i]; p++) {
-        const int kk = state->jlocal[i][p];
-        const double *g = state->bond[i] + p * NBOND + BCol::B_G;
-        const Vec3 fk = AQ[i] * Vec3(g[0], g[1], g[2]);
-        for (int d = 0; d < 3; d++) f[kk][d] += fk[d];
-        fi -= fk;
-      }
     for (int d = 0; d < 3; d++) f[i][d] += fi[d];
   }
   near.stale = false;
-  if (tally_requested) state->tally.elastic += energy;
-  if (eflag_global) eng_vdwl += energy;
 }
 
 // The neighbours of i that can enter its consistency sums or pair forces before the next
@@ -1185,7 +1199,6 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
     const Material &m = mat[atom->type[i]];
     if (FL & FAIL) gone.clear();
     kinematics<FL>(i, k, bs, gone);
-    if (consistency_on) F_step[i] = k.F;
     const double l0 = l0_local[i];
     if (FL & TRIP) {
       const double hsup = m.skr * l0;
@@ -1201,6 +1214,7 @@ template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
     // near 1, and its stiffest mode is that much faster
     const Vec3 vi(atom->v[i][0], atom->v[i][1], atom->v[i][2]);
     dtmin = std::min(dtmin, l0 * c.stretch / (m.c0 + vi.norm()));
+    if (consistency_on && m.consistency > 0.0) c.A -= consistency_stress(i, k.F);
     Mat3 damp = Mat3::Zero();
     bond_forces<FL>(i, k, c, bs, advance, damp);
     if ((FL & (VISC | HG)) && damping_requested)
@@ -1397,7 +1411,7 @@ double PairTLSPH::memory_usage()
   double bytes = (double) (hgforce.capacity() + l0_local.capacity() + cfac.capacity() +
                            xref.capacity() + near.slack2.capacity() + near.xbuild.capacity() +
                            near.h.capacity()) * sizeof(double);
-  bytes += (double) (F_step.capacity() + near.F.capacity()) * sizeof(Mat3);
+  bytes += (double) near.F.capacity() * sizeof(Mat3) + (double) near.chosen.capacity();
   for (const auto &js : near.j) bytes += sizeof(js) + (double) js.capacity() * sizeof(int);
   return bytes;
 }

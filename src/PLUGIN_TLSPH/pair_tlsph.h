@@ -138,7 +138,6 @@ class PairTLSPH : public Pair {
   void report_bad(const std::vector<tagint> &, const char *);
   double support_radius(int i) const;
   std::vector<double> l0_local;    // l0 = V0^(1/dim) per local particle (refresh_spacing)
-  std::vector<TLSPH::Mat3> F_step;    // the step's F per local particle, for the consistency forces
   bool spacing_stale;
   void refresh_spacing();
   bool consistency_on;          // some type has the volume-consistency penalty
@@ -152,9 +151,12 @@ class PairTLSPH : public Pair {
     std::vector<double> slack2;         // |F - that F|^2 below which it still holds (< 0: none)
     std::vector<double> xbuild, h;      // positions at the last reneighboring (3), supports
     bool stale = true;                  // reneighbored or supports changed since the choice
+    std::vector<char> chosen;           // per local atom: chosen again this step (while stale)
   } near;
   void consistency_near(int i, const TLSPH::Mat3 *F);
   enum { FAILED, CONSISTENCY, REFERENCE } comm_mode = FAILED;    // forward comm
+  void consistency_prepare();
+  TLSPH::Mat3 consistency_stress(int i, const TLSPH::Mat3 &F);
   void consistency_forces();
 };
 

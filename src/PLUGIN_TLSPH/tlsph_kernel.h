@@ -48,56 +48,92 @@ template <class V> inline V shape_vector(double vj, double dw, const V &dX, doub
   return (vj * dw / r) * dX;
 }
 
-// h is the SUPPORT radius: W(r) = 0 for r >= h.  dim is 2 or 3.
-struct Kernel {
-  KernelKind kind = KernelKind::WENDLAND_C2;
-  int dim = 3;
+// the kernel at one support radius h: W, dW/dr and dW/dr / r with no division per call
+// (1/h and the normalisation taken once), for the loops over many pairs at one support
+struct KernelAt {
+  KernelKind kind;
+  double ih, cw, cdw;    // 1/h, C/h^dim, C/h^(dim+1)
 
   // kernel value, normalised so that its integral over R^dim is 1
-  double w(double r, double h) const
+  double w(double r) const
   {
-    const double q = r / h;
+    const double q = r * ih;
     if (!(q < 1.0)) return 0.0;
-    const double ih = 1.0 / h;
-    const double c = kernel_detail::NORM[static_cast<int>(kind)][dim == 3] * (dim == 3 ? ih * ih * ih : ih * ih);
     const double t = 1.0 - q;
     switch (kind) {
       case KernelKind::WENDLAND_C2:
-        return c * (t * t) * (t * t) * (1.0 + 4.0 * q);
+        return cw * (t * t) * (t * t) * (1.0 + 4.0 * q);
       case KernelKind::CUBIC_SPLINE: {
         const double s = 2.0 * q;
-        if (s < 1.0) return c * (1.0 - s * s * (1.5 - 0.75 * s));
+        if (s < 1.0) return cw * (1.0 - s * s * (1.5 - 0.75 * s));
         const double u = 2.0 - s;
-        return c * 0.25 * u * u * u;
+        return cw * 0.25 * u * u * u;
       }
       case KernelKind::SPIKY:
-        return c * t * t * t;
+        return cw * t * t * t;
     }
     return 0.0;
   }
 
   // dW/dr (<= 0 inside the support)
-  double dw(double r, double h) const
+  double dw(double r) const
   {
-    const double q = r / h;
+    const double q = r * ih;
     if (!(q < 1.0)) return 0.0;
-    const double ih = 1.0 / h;
-    const double c = kernel_detail::NORM[static_cast<int>(kind)][dim == 3] * (dim == 3 ? ih * ih * ih * ih : ih * ih * ih);
     const double t = 1.0 - q;
     switch (kind) {
       case KernelKind::WENDLAND_C2:
-        return -20.0 * c * q * t * t * t;
+        return -20.0 * cdw * q * t * t * t;
       case KernelKind::CUBIC_SPLINE: {
         const double s = 2.0 * q;
-        if (s < 1.0) return 2.0 * c * s * (2.25 * s - 3.0);
+        if (s < 1.0) return 2.0 * cdw * s * (2.25 * s - 3.0);
         const double u = 2.0 - s;
-        return -1.5 * c * u * u;
+        return -1.5 * cdw * u * u;
       }
       case KernelKind::SPIKY:
-        return -3.0 * c * t * t;
+        return -3.0 * cdw * t * t;
     }
     return 0.0;
   }
+
+  // dW/dr / r for r > 0, the factor of a kernel gradient along the separation; for the
+  // Wendland kernel and the cubic spline's inner part without a division (q / r = 1/h)
+  double dw_over_r(double r) const
+  {
+    const double q = r * ih;
+    if (!(q < 1.0)) return 0.0;
+    const double t = 1.0 - q;
+    switch (kind) {
+      case KernelKind::WENDLAND_C2:
+        return -20.0 * cdw * ih * t * t * t;
+      case KernelKind::CUBIC_SPLINE: {
+        const double s = 2.0 * q;
+        if (s < 1.0) return 4.0 * cdw * ih * (2.25 * s - 3.0);
+        const double u = 2.0 - s;
+        return -1.5 * cdw * u * u / r;
+      }
+      case KernelKind::SPIKY:
+        return -3.0 * cdw * t * t / r;
+    }
+    return 0.0;
+  }
+};
+
+// h is the SUPPORT radius: W(r) = 0 for r >= h.  dim is 2 or 3.
+struct Kernel {
+  KernelKind kind = KernelKind::WENDLAND_C2;
+  int dim = 3;
+
+  KernelAt at(double h) const
+  {
+    const double ih = 1.0 / h;
+    const double cw = kernel_detail::NORM[static_cast<int>(kind)][dim == 3] * (dim == 3 ? ih * ih * ih : ih * ih);
+    return {kind, ih, cw, cw * ih};
+  }
+  // kernel value, normalised so that its integral over R^dim is 1
+  double w(double r, double h) const { return at(h).w(r); }
+  // dW/dr (<= 0 inside the support)
+  double dw(double r, double h) const { return at(h).dw(r); }
 };
 
 // "wendland", "cubic", "spiky"

@@ -83,6 +83,23 @@ TEST(Kernel, DerivativeMatchesFiniteDifference)
     }
 }
 
+TEST(Kernel, GradientFactorIsDerivativeOverDistance)
+{
+  // dw_over_r(r) r = dW/dr on both sides of the cubic spline's knot, and 0 outside
+  const double h = 1.7;
+  for (KernelKind kind : ALL_KINDS)
+    for (int dim : {2, 3}) {
+      const TLSPH::KernelAt k = Kernel{kind, dim}.at(h);
+      for (double q : {0.01, 0.3, 0.49, 0.51, 0.75, 0.99}) {
+        SCOPED_TRACE(label(Kernel{kind, dim}) + " q=" + std::to_string(q));
+        const double r = q * h;
+        EXPECT_NEAR(k.dw_over_r(r) * r, k.dw(r), 1e-13 * std::fabs(k.dw(r)));
+      }
+      EXPECT_EQ(k.dw_over_r(h), 0.0);
+      EXPECT_EQ(k.dw_over_r(2.0 * h), 0.0);
+    }
+}
+
 TEST(Kernel, ZeroOnAndOutsideSupport)
 {
   const double h = 0.8;
