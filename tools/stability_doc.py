@@ -36,6 +36,9 @@ if summary.exists():
             if p:
                 other.append(f"per particle min {p['min']} / max {p['max']} / mean {p['mean']:.2f}"
                              + (f", most at {p['most_at']}" if p["most_at"] else ""))
+        if "length_mm" in r:
+            (l0, l1), (f0, f1) = r["length_mm"], r["foot_radius_mm"]
+            other.append(f"length {l0:.2f} -> {l1:.2f} mm, foot radius {f0:.2f} -> {f1:.2f} mm")
         if "largest_gap_l0" in r:
             other.append(f"separated, gap {r['largest_gap_l0']:.2f} l0")
         lines.append(

@@ -651,23 +651,28 @@ bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnu
   const KernelAt K = kernel.at(h);
   const double w0 = st[i][Col::VOL0] * K.w(0.0);
   const Vec3 Xi(xref.data() + 3 * (size_t) i);
-  phi = phi_aff = w0;
-  if (Q) Q->setZero();
+  // the sums in locals: through the references the compiler would store and reload them
+  // every neighbour (they might alias the positions)
+  double sum = w0, sum_aff = w0;
+  Mat3 q = Mat3::Zero();
   for (int jj = 0; jj < jnum; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
     if (!(mask[j] & gbit)) continue;
     const double vj = st[j][Col::VOL0];
     const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
     const double r2 = dx.squaredNorm();
-    if (r2 < h2) phi += vj * K.w(std::sqrt(r2));
+    if (r2 < h2) sum += vj * K.w(std::sqrt(r2));
     const Vec3 dX = Vec3(xref.data() + 3 * (size_t) j) - Xi, a = F * dX;
     const double ra2 = a.squaredNorm();
     if (ra2 < h2 && ra2 > 0.0) {
       const double ra = std::sqrt(ra2);
-      phi_aff += vj * K.w(ra);
-      if (Q) *Q += (vj * K.dw_over_r(ra)) * a * dX.transpose();
+      sum_aff += vj * K.w(ra);
+      if (Q) q.noalias() += ((vj * K.dw_over_r(ra)) * a) * dX.transpose();
     }
   }
+  phi = sum;
+  phi_aff = sum_aff;
+  if (Q) *Q = q;
   return phi_aff > 0.0;
 }
 
@@ -735,11 +740,13 @@ Mat3 PairTLSPH::consistency_stress(int i, const Mat3 &F)
 }
 
 // the central pair forces of the consistency (through phi), after every particle's factor
-// P is known, the ghosts' included
+// P is known, the ghosts' included: equal and opposite, a pair of local atoms taken once (a
+// pair that comes within either support is in both atoms' lists), a pair with a ghost once
+// on each side for its local atom
 void PairTLSPH::consistency_forces()
 {
   double **x = atom->x, **f = atom->f, **st = state->state;
-  const int gbit = state->groupbit, *mask = atom->mask;
+  const int gbit = state->groupbit, *mask = atom->mask, nlocal = atom->nlocal;
   const int inum = list->inum, *ilist = list->ilist;
   if (near.stale)    // the neighbours of the particles that eval did not choose them for
     for (int ii = 0; ii < inum; ii++) {
@@ -757,7 +764,7 @@ void PairTLSPH::consistency_forces()
     Vec3 fi = Vec3::Zero();
     for (const int j : near.j[i]) {
       const double pj = cfac[j], hj = near.h[j];
-      if (pi == 0.0 && pj == 0.0) continue;
+      if ((pi == 0.0 && pj == 0.0) || j < i) continue;
       const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
       const double r2 = dx.squaredNorm(), hmax = std::max(pi > 0.0 ? hi : 0.0, pj > 0.0 ? hj : 0.0);
       if (r2 >= hmax * hmax) continue;
@@ -765,7 +772,10 @@ void PairTLSPH::consistency_forces()
       double c = 0.0;    // (dW/dr) / r of each side, within its support
       if (pi > 0.0) c += pi * st[j][Col::VOL0] * Ki.dw_over_r(r);
       if (pj > 0.0 && r < hj) c += pj * vi * kernel.at(hj).dw_over_r(r);
-      fi += c * dx;
+      const Vec3 fij = c * dx;
+      fi += fij;
+      if (j < nlocal)
+        for (int d = 0; d < 3; d++) f[j][d] -= fij[d];
     }
     for (int d = 0; d < 3; d++) f[i][d] += fi[d];
   }

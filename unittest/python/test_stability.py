@@ -173,13 +173,15 @@ def taylor(full, resets):
     # supports); the full version runs to rest, the CI one through the first 5 mm
     t_end = 0.04 if full else 0.01
     scene = IMPACT_SCENES["resets" if resets else "no_resets"]
-    extra = "f_die[10] f_die[14]" + (" f_reset[1] f_reset[2]" if resets else "")
-    s = bar_impact(t_end, **scene) + ENERGY.format(extra=extra) + \
+    extra = "f_die[10] f_die[14] v_length v_foot" + (" f_reset[1] f_reset[2]" if resets else "")
+    s = bar_impact(t_end, **scene) + \
+        "variable length equal bound(all,zmax)-bound(all,zmin)\n" \
+        "variable foot equal bound(all,xmax)\n" + ENERGY.format(extra=extra) + \
         "thermo 50\nrun 100000\n"
     if resets:
         s += "write_dump all custom resets.dump id x y z f_state[24] modify format float %.15g\n"
     return s, dict(vbound=350.0, external="f_die[10]", contact="f_die[14]", stl=True,
-                   resets=resets)
+                   resets=resets, shape=True)
 
 
 CASES = {"impact_300ms": impact, "taylor_250ms": lambda full: taylor(full, False),
@@ -228,6 +230,9 @@ def measure(name, run, opts):
         res["resets"] = int(th["f_reset[1]"][-1])
         res["last_reset_step"] = int(th["f_reset[2]"][-1])
         res["resets_per_particle"] = reset_counts(read_dump(run.cwd / "resets.dump"))
+    if opts.get("shape"):    # the bar's length and foot radius (its widest x), start and end
+        res["length_mm"] = [float(th["v_length"][0]), float(th["v_length"][-1])]
+        res["foot_radius_mm"] = [float(th["v_foot"][0]), float(th["v_foot"][-1])]
     if opts.get("separation"):
         res["max_damage"] = float(th["c_dmax"][-1])
         z = np.sort(read_dump(run.cwd / "final.dump")["z"])
