@@ -645,12 +645,13 @@ void PairTLSPH::refresh_spacing()
 bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnum, double &phi,
                                  double &phi_aff, Mat3 *Q) const
 {
-  double **x = atom->x, **st = state->state;
+  // x as a flat array (LAMMPS allocates it as one block): one load less per neighbour
+  const double *x = atom->x[0], *const *st = state->state;
   const int gbit = state->groupbit, *mask = atom->mask;
   const double h = support_radius(i), h2 = h * h;
   const KernelAt K = kernel.at(h);
   const double w0 = st[i][Col::VOL0] * K.w(0.0);
-  const Vec3 Xi(xref.data() + 3 * (size_t) i);
+  const Vec3 Xi(xref.data() + 3 * (size_t) i), xi(x + 3 * (size_t) i);
   // the sums in locals: through the references the compiler would store and reload them
   // every neighbour (they might alias the positions)
   double sum = w0, sum_aff = w0;
@@ -659,7 +660,7 @@ bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnu
     const int j = jlist[jj] & NEIGHMASK;
     if (!(mask[j] & gbit)) continue;
     const double vj = st[j][Col::VOL0];
-    const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+    const Vec3 dx = Vec3(x + 3 * (size_t) j) - xi;
     const double r2 = dx.squaredNorm();
     if (r2 < h2) sum += vj * K.w(std::sqrt(r2));
     const Vec3 dX = Vec3(xref.data() + 3 * (size_t) j) - Xi, a = F * dX;
