@@ -48,7 +48,8 @@ struct Material {
   double q1 = 0.0, q2 = 0.0, Hg = 0.0;
   bool visc_switch = false, hg_elastic = false;
   // volume consistency: stiffness over K of the penalty on the SPH volume fraction's excess
-  // over its initial value (PairTLSPH::consistency_forces; 0 = off)
+  // over that of its affinely moved neighbourhood (PairTLSPH::consistency_stress and
+  // consistency_forces; 0 = off)
   double consistency = 0.0;
   // derived
   double G = 0.0, K = 0.0, c0 = 0.0;
