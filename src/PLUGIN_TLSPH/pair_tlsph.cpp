@@ -710,8 +710,7 @@ void PairTLSPH::consistency_prepare()
     for (int j = 0; j < nall; j++) near.h[j] = (mask[j] & gbit) ? support_radius(j) : 0.0;
     near.j.resize(atom->nlocal);
     near.F.resize(atom->nlocal);
-    near.slack2.assign(atom->nlocal, -1.0);
-    near.chosen.assign(atom->nlocal, 0);
+    near.slack2.assign(atom->nlocal, -1.0);    // none chosen with an F yet
   }
 }
 
@@ -722,10 +721,7 @@ void PairTLSPH::consistency_prepare()
 Mat3 PairTLSPH::consistency_stress(int i, const Mat3 &F)
 {
   const Material &m = mat[atom->type[i]];
-  if (near.stale || !((F - near.F[i]).squaredNorm() < near.slack2[i])) {
-    consistency_near(i, &F);
-    near.chosen[i] = 1;
-  }
+  if (near.stale || !((F - near.F[i]).squaredNorm() < near.slack2[i])) consistency_near(i, &F);
   Mat3 Q;
   double phi, phi_aff;
   if (!consistency_sums(i, F, near.j[i].data(), near.j[i].size(), phi, phi_aff, &Q))
@@ -749,10 +745,10 @@ void PairTLSPH::consistency_forces()
   double **x = atom->x, **f = atom->f, **st = state->state;
   const int gbit = state->groupbit, *mask = atom->mask, nlocal = atom->nlocal;
   const int inum = list->inum, *ilist = list->ilist;
-  if (near.stale)    // the neighbours of the particles that eval did not choose them for
+  if (near.stale)    // the neighbours of the particles eval did not choose them for (no slack)
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
-      if ((mask[i] & gbit) && !near.chosen[i]) consistency_near(i, nullptr);
+      if ((mask[i] & gbit) && near.slack2[i] < 0.0) consistency_near(i, nullptr);
     }
   comm_mode = CONSISTENCY;
   comm->forward_comm(this);
@@ -1422,7 +1418,7 @@ double PairTLSPH::memory_usage()
   double bytes = (double) (hgforce.capacity() + l0_local.capacity() + cfac.capacity() +
                            xref.capacity() + near.slack2.capacity() + near.xbuild.capacity() +
                            near.h.capacity()) * sizeof(double);
-  bytes += (double) near.F.capacity() * sizeof(Mat3) + (double) near.chosen.capacity();
+  bytes += (double) near.F.capacity() * sizeof(Mat3);
   for (const auto &js : near.j) bytes += sizeof(js) + (double) js.capacity() * sizeof(int);
   return bytes;
 }

@@ -151,7 +151,6 @@ class PairTLSPH : public Pair {
     std::vector<double> slack2;         // |F - that F|^2 below which it still holds (< 0: none)
     std::vector<double> xbuild, h;      // positions at the last reneighboring (3), supports
     bool stale = true;                  // reneighbored or supports changed since the choice
-    std::vector<char> chosen;           // per local atom: chosen again this step (while stale)
   } near;
   void consistency_near(int i, const TLSPH::Mat3 *F);
   enum { FAILED, CONSISTENCY, REFERENCE } comm_mode = FAILED;    // forward comm
