@@ -645,12 +645,21 @@ void PairTLSPH::refresh_spacing()
 bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnum, double &phi,
                                  double &phi_aff, Mat3 *Q) const
 {
+  return consistency_sums(i, F, jlist, jnum, &state->state[0][Col::VOL0], FixTLSPHState::NSTATE,
+                          support_radius(i), phi, phi_aff, Q);
+}
+
+// the sums with the reference volumes V0_j = v0[j * stride] and i's support h
+bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnum,
+                                 const double *v0, int stride, double h, double &phi,
+                                 double &phi_aff, Mat3 *Q) const
+{
   // x as a flat array (LAMMPS allocates it as one block): one load less per neighbour
-  const double *x = atom->x[0], *const *st = state->state;
+  const double *x = atom->x[0];
   const int gbit = state->groupbit, *mask = atom->mask;
-  const double h = support_radius(i), h2 = h * h;
+  const double h2 = h * h;
   const KernelAt K = kernel.at(h);
-  const double w0 = st[i][Col::VOL0] * K.w(0.0);
+  const double w0 = v0[(size_t) i * stride] * K.w(0.0);
   const Vec3 Xi(xref.data() + 3 * (size_t) i), xi(x + 3 * (size_t) i);
   // the sums in locals: through the references the compiler would store and reload them
   // every neighbour (they might alias the positions)
@@ -659,7 +668,7 @@ bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnu
   for (int jj = 0; jj < jnum; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
     if (!(mask[j] & gbit)) continue;
-    const double vj = st[j][Col::VOL0];
+    const double vj = v0[(size_t) j * stride];
     const Vec3 dx = Vec3(x + 3 * (size_t) j) - xi;
     const double r2 = dx.squaredNorm();
     if (r2 < h2) sum += vj * K.w(std::sqrt(r2));
@@ -707,7 +716,11 @@ void PairTLSPH::consistency_prepare()
     state->forward_volume();    // V0 of the ghosts
     forward_reference();
     near.h.resize(nall);
-    for (int j = 0; j < nall; j++) near.h[j] = (mask[j] & gbit) ? support_radius(j) : 0.0;
+    near.v0.resize(nall);
+    for (int j = 0; j < nall; j++) {
+      near.h[j] = (mask[j] & gbit) ? support_radius(j) : 0.0;
+      near.v0[j] = state->state[j][Col::VOL0];
+    }
     near.j.resize(atom->nlocal);
     near.F.resize(atom->nlocal);
     near.slack2.assign(atom->nlocal, -1.0);    // none chosen with an F yet
@@ -724,7 +737,8 @@ Mat3 PairTLSPH::consistency_stress(int i, const Mat3 &F)
   if (near.stale || !((F - near.F[i]).squaredNorm() < near.slack2[i])) consistency_near(i, &F);
   Mat3 Q;
   double phi, phi_aff;
-  if (!consistency_sums(i, F, near.j[i].data(), near.j[i].size(), phi, phi_aff, &Q))
+  if (!consistency_sums(i, F, near.j[i].data(), near.j[i].size(), near.v0.data(), 1, near.h[i], phi,
+                        phi_aff, &Q))
     return Mat3::Zero();
   double *st = state->state[i];
   const double C = st[Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
@@ -742,7 +756,8 @@ Mat3 PairTLSPH::consistency_stress(int i, const Mat3 &F)
 // on each side for its local atom
 void PairTLSPH::consistency_forces()
 {
-  double **x = atom->x, **f = atom->f, **st = state->state;
+  double **x = atom->x, **f = atom->f;
+  const double *v0 = near.v0.data();
   const int gbit = state->groupbit, *mask = atom->mask, nlocal = atom->nlocal;
   const int inum = list->inum, *ilist = list->ilist;
   if (near.stale)    // the neighbours of the particles eval did not choose them for (no slack)
@@ -756,7 +771,7 @@ void PairTLSPH::consistency_forces()
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (!(mask[i] & gbit)) continue;
-    const double pi = cfac[i], hi = near.h[i], vi = st[i][Col::VOL0];
+    const double pi = cfac[i], hi = near.h[i], vi = v0[i];
     const KernelAt Ki = kernel.at(hi);
     Vec3 fi = Vec3::Zero();
     for (const int j : near.j[i]) {
@@ -767,8 +782,8 @@ void PairTLSPH::consistency_forces()
       if (r2 >= hmax * hmax) continue;
       const double r = std::sqrt(r2);
       double c = 0.0;    // (dW/dr) / r of each side, within its support
-      if (pi > 0.0) c += pi * st[j][Col::VOL0] * Ki.dw_over_r(r);
-      if (pj > 0.0 && r < hj) c += pj * vi * kernel.at(hj).dw_over_r(r);
+      if (pi > 0.0) c += pi * v0[j] * Ki.dw_over_r(r);
+      if (pj > 0.0 && r < hj) c += pj * vi * (hj == hi ? Ki : kernel.at(hj)).dw_over_r(r);
       const Vec3 fij = c * dx;
       fi += fij;
       if (j < nlocal)
@@ -1014,6 +1029,8 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Bonds &bs, std::vector<int> &go
   const int *jl = state->jlocal[i];
   const double *bd = state->bond[i];
   double **st = state->state;
+  const double *rmass = atom->rmass, *mass = atom->mass;
+  const int *type = atom->type;
   const Material &m = mat[atom->type[i]];
   // F and Fd summed in locals as nine pairs (F_ab, Fd_ab), one vector register each: two
   // 3 x 3 sums did not fit the registers beside the bond's data and were spilled every
@@ -1040,7 +1057,7 @@ void PairTLSPH::kinematics(int i, Kinematics &k, Bonds &bs, std::vector<int> &go
     }
     if (FL & VISC) {
       bs.vr[p] = dv.dot(dx);
-      bs.mj[p] = atom->rmass ? atom->rmass[j] : atom->mass[atom->type[j]];
+      bs.mj[p] = rmass ? rmass[j] : mass[type[j]];
     }
     if (FL & (TRIP | FAIL)) {
       const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
@@ -1146,11 +1163,21 @@ void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, B
     const double vol = J * vol0, c0 = m.c0, *r2 = bs.r2.data(), *vr = bs.vr.data(),
                  *mj = bs.mj.data();
     double *visc = bs.visc.data(), *rate = bs.rate.data();
-    for (int p = 0; p < n; p++)
-      visc[p] = viscosity_factor(r2[p], vr[p], bd[p * NBOND + BCol::B_DW], h, vol, mj[p], c0, q1,
-                                 q2, rate[p]);
+    if (damp_dt)
+      for (int p = 0; p < n; p++)
+        visc[p] = viscosity_factor(r2[p], vr[p], bd[p * NBOND + BCol::B_DW], h, vol, mj[p], c0,
+                                   q1, q2, rate[p]);
+    else
+      for (int p = 0; p < n; p++)
+        visc[p] = viscosity_factor(r2[p], vr[p], bd[p * NBOND + BCol::B_DW], h, vol, mj[p], c0,
+                                   q1, q2);
   }
-  Vec3 fi = Vec3::Zero();
+  // what the bonds add up on i, in locals: summed through i's arrays or the references, the
+  // compiler would store and reload them every bond (they might alias the forces)
+  Vec3 fi = Vec3::Zero(), fhi = Vec3::Zero();
+  double wvisc = 0.0;                                    // viscous work, this step
+  double d00 = 0.0, d11 = 0.0, d22 = 0.0, d01 = 0.0, d02 = 0.0, d12 = 0.0;    // damp
+  double *hgf = (FL & OUT) && (FL & HG) ? hgforce.data() : nullptr;
   for (int p = 0; p < n; p++) {
     const int j = jl[p];
     const double *b = bd + p * NBOND;
@@ -1159,31 +1186,42 @@ void PairTLSPH::bond_forces(int i, const Kinematics &k, const Constitutive &c, B
     if (FL & (VISC | HG)) {
       const Vec3 &dx = bs.sep[p], &dv = bs.rel[p];
       const Vec3 dX(b[BCol::B_DX], b[BCol::B_DX + 1], b[BCol::B_DX + 2]);
+      double rate = 0.0;    // the bond's damping rate over r^2 (viscosity + viscous hourglass)
       if (FL & VISC) {
         const Vec3 fv = bs.visc[p] * dx;
         fij += fv;
-        if ((FL & OUT) && advance) state->tally.viscous += dt * fv.dot(dv);
-        if (damp_dt) damp += bs.rate[p] * dx * dx.transpose();
+        if (FL & OUT) wvisc += fv.dot(dv);
+        if (damp_dt) rate = bs.rate[p];
       }
       if (FL & HG) {
-        double rate = 0.0;
+        double rh = 0.0;
         const Vec3 fh = hg_plastic
             ? hourglass_viscous_force(k.Fd, dX, dx, dv, bs.r2[p], hgc * b[BCol::B_WL],
-                                      damp_dt ? &rate : nullptr)
+                                      damp_dt ? &rh : nullptr)
             : hourglass_force(k.F, dX, dx, bs.r2[p], hgc * b[BCol::B_WL]);
         fij += fh;
-        if (damp_dt && hg_plastic) damp += rate * dx * dx.transpose();
-        if (FL & OUT)    // for its work (tally_hourglass_work)
-          for (int d = 0; d < 3; d++) {
-            hgforce[3 * i + d] += fh[d];
-            hgforce[3 * j + d] -= fh[d];
-          }
+        rate += rh;
+        if (FL & OUT) {    // for its work (tally_hourglass_work)
+          fhi += fh;
+          Eigen::Map<Vec3>(hgf + 3 * j) -= fh;
+        }
+      }
+      if (damp_dt) {    // sum_j c_ij e_ij (x) e_ij, symmetric
+        d00 += rate * dx[0] * dx[0];
+        d11 += rate * dx[1] * dx[1];
+        d22 += rate * dx[2] * dx[2];
+        d01 += rate * dx[0] * dx[1];
+        d02 += rate * dx[0] * dx[2];
+        d12 += rate * dx[1] * dx[2];
       }
     }
     fi += fij;
     Eigen::Map<Vec3>(f0 + 3 * j) -= fij;
   }
   Eigen::Map<Vec3>(f0 + 3 * i) += fi;
+  if ((FL & OUT) && (FL & HG)) Eigen::Map<Vec3>(hgf + 3 * i) += fhi;
+  if ((FL & OUT) && (FL & VISC) && advance) state->tally.viscous += dt * wvisc;
+  if (damp_dt) damp << d00, d01, d02, d01, d11, d12, d02, d12, d22;
 }
 
 template <int FL> void PairTLSPH::eval(const std::vector<char> &these)
@@ -1417,7 +1455,7 @@ double PairTLSPH::memory_usage()
 {
   double bytes = (double) (hgforce.capacity() + l0_local.capacity() + cfac.capacity() +
                            xref.capacity() + near.slack2.capacity() + near.xbuild.capacity() +
-                           near.h.capacity()) * sizeof(double);
+                           near.h.capacity() + near.v0.capacity()) * sizeof(double);
   bytes += (double) near.F.capacity() * sizeof(Mat3);
   for (const auto &js : near.j) bytes += sizeof(js) + (double) js.capacity() * sizeof(int);
   return bytes;

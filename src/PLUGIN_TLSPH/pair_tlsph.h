@@ -73,6 +73,10 @@ class PairTLSPH : public Pair {
   // forward_reference() and the ghosts' V0 first); with Q, also dphi_aff/dF contracted
   bool consistency_sums(int i, const TLSPH::Mat3 &F, const int *jlist, int jnum, double &phi,
                         double &phi_aff, TLSPH::Mat3 *Q) const;
+  // the same with the reference volumes V0_j = v0[j * stride] and i's support radius h
+  bool consistency_sums(int i, const TLSPH::Mat3 &F, const int *jlist, int jnum,
+                        const double *v0, int stride, double h, double &phi, double &phi_aff,
+                        TLSPH::Mat3 *Q) const;
   void forward_reference();    // reference positions X0 of local and ghost atoms
 
  protected:
@@ -150,6 +154,7 @@ class PairTLSPH : public Pair {
     std::vector<TLSPH::Mat3> F;         // the F the affine part was chosen with
     std::vector<double> slack2;         // |F - that F|^2 below which it still holds (< 0: none)
     std::vector<double> xbuild, h;      // positions at the last reneighboring (3), supports
+    std::vector<double> v0;             // reference volumes, local and ghost atoms
     bool stale = true;                  // reneighbored or supports changed since the choice
   } near;
   void consistency_near(int i, const TLSPH::Mat3 *F);

@@ -37,6 +37,15 @@ inline double viscosity_factor(double r2, double vr, double dw, double h, double
   return half * (-q1 * c + q2 * eta_r * r) * eta_r;
 }
 
+// the same factor without the rate, for a step whose limit is not measured (inlined, the
+// rate's arithmetic is dead and goes)
+inline double viscosity_factor(double r2, double vr, double dw, double h, double vol_i,
+                               double mj, double c, double q1, double q2)
+{
+  double unused;
+  return viscosity_factor(r2, vr, dw, h, vol_i, mj, c, q1, q2, unused);
+}
+
 inline Vec3 viscosity_force(const Vec3 &dx, const Vec3 &dv, double r2, double dw, double h,
                             double vol_i, double mj, double c, double q1, double q2,
                             double *rate = nullptr)
