@@ -646,12 +646,13 @@ bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnu
                                  double &phi_aff, Mat3 *Q) const
 {
   return consistency_sums(i, F, jlist, jnum, &state->state[0][Col::VOL0], FixTLSPHState::NSTATE,
-                          support_radius(i), phi, phi_aff, Q);
+                          support_radius(i), &phi, phi_aff, Q);
 }
 
-// the sums with the reference volumes V0_j = v0[j * stride] and i's support h
+// the sums with the reference volumes V0_j = v0[j * stride] and i's support h; without phi
+// only the affine sum (the step takes phi from consistency_phi)
 bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnum,
-                                 const double *v0, int stride, double h, double &phi,
+                                 const double *v0, int stride, double h, double *phi,
                                  double &phi_aff, Mat3 *Q) const
 {
   // x as a flat array (LAMMPS allocates it as one block): one load less per neighbour
@@ -669,9 +670,10 @@ bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnu
     const int j = jlist[jj] & NEIGHMASK;
     if (!(mask[j] & gbit)) continue;
     const double vj = v0[(size_t) j * stride];
-    const Vec3 dx = Vec3(x + 3 * (size_t) j) - xi;
-    const double r2 = dx.squaredNorm();
-    if (r2 < h2) sum += vj * K.w(std::sqrt(r2));
+    if (phi) {
+      const double r2 = (Vec3(x + 3 * (size_t) j) - xi).squaredNorm();
+      if (r2 < h2) sum += vj * K.w(std::sqrt(r2));
+    }
     const Vec3 dX = Vec3(xref.data() + 3 * (size_t) j) - Xi, a = F * dX;
     const double ra2 = a.squaredNorm();
     if (ra2 < h2 && ra2 > 0.0) {
@@ -680,7 +682,7 @@ bool PairTLSPH::consistency_sums(int i, const Mat3 &F, const int *jlist, int jnu
       if (Q) q.noalias() += ((vj * K.dw_over_r(ra)) * a) * dX.transpose();
     }
   }
-  phi = sum;
+  if (phi) *phi = sum;
   phi_aff = sum_aff;
   if (Q) *Q = q;
   return phi_aff > 0.0;
@@ -699,11 +701,13 @@ void PairTLSPH::forward_reference()
 
 // what the consistency terms need before the step's particles are evaluated: whether the
 // neighbours of the consistency sums must be chosen again (a reneighbouring or a reset), and
-// then the ghosts' V0 and X0 (which change only then) and the supports
+// then the ghosts' V0 and X0 (which change only then), the supports and the pairs; then
+// every particle's phi
 void PairTLSPH::consistency_prepare()
 {
   double **x = atom->x;
-  const int nall = atom->nlocal + atom->nghost, gbit = state->groupbit, *mask = atom->mask;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost, gbit = state->groupbit;
+  const int *mask = atom->mask;
   cfac.assign(atom->nmax, 0.0);    // per atom: P (the supports are near.h)
   if (neighbor->ago == 0 || near.xbuild.size() < 3 * (size_t) nall) {
     near.xbuild.resize(3 * (size_t) nall);
@@ -711,7 +715,7 @@ void PairTLSPH::consistency_prepare()
       for (int d = 0; d < 3; d++) near.xbuild[3 * j + d] = x[j][d];
     near.stale = true;
   }
-  if (near.j.size() != (size_t) atom->nlocal) near.stale = true;
+  if (near.j.size() != (size_t) nlocal) near.stale = true;
   if (near.stale) {
     state->forward_volume();    // V0 of the ghosts
     forward_reference();
@@ -721,9 +725,60 @@ void PairTLSPH::consistency_prepare()
       near.h[j] = (mask[j] & gbit) ? support_radius(j) : 0.0;
       near.v0[j] = state->state[j][Col::VOL0];
     }
-    near.j.resize(atom->nlocal);
-    near.F.resize(atom->nlocal);
-    near.slack2.assign(atom->nlocal, -1.0);    // none chosen with an F yet
+    near.j.resize(nlocal);
+    near.F.resize(nlocal);
+    near.slack2.assign(nlocal, -1.0);    // none chosen with an F yet
+    consistency_pairs();
+  }
+  consistency_phi();
+}
+
+// The pairs of the current-configuration terms (phi and the central forces) until the next
+// reneighbouring, each once: for local i, the neighbours j > i (ghosts included) within
+// max(h_i, h_j) + skin at the last neighbour build (a pair that comes within max(h_i, h_j)
+// before the next build was within that distance at this one)
+void PairTLSPH::consistency_pairs()
+{
+  const int nlocal = atom->nlocal, gbit = state->groupbit, *mask = atom->mask;
+  const double *xb = near.xbuild.data(), skin = neighbor->skin;
+  near.pairs.resize(nlocal);
+  for (int i = 0; i < nlocal; i++) {
+    auto &out = near.pairs[i];
+    out.clear();
+    if (!(mask[i] & gbit)) continue;
+    const int *jlist = list->firstneigh[i], jnum = list->numneigh[i];
+    const Vec3 xi(xb + 3 * (size_t) i);
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (j < i || !(mask[j] & gbit)) continue;
+      const double reach = std::max(near.h[i], near.h[j]) + skin;
+      if ((Vec3(xb + 3 * (size_t) j) - xi).squaredNorm() < reach * reach) out.push_back(j);
+    }
+  }
+}
+
+// phi_i = sum_j V_j W(|x_ij|, h_i) of every local particle, over the pairs: each pair's
+// distance once, for both sides (a ghost's own phi is its rank's)
+void PairTLSPH::consistency_phi()
+{
+  const double *x = atom->x[0], *v0 = near.v0.data(), *h = near.h.data();
+  const int nlocal = atom->nlocal;
+  near.phi.assign(nlocal, 0.0);
+  double *phi = near.phi.data();
+  for (int i = 0; i < nlocal; i++) {
+    if (h[i] <= 0.0) continue;    // not a TLSPH particle
+    const double hi = h[i], vi = v0[i];
+    const KernelAt Ki = kernel.at(hi);
+    const Vec3 xi(x + 3 * (size_t) i);
+    double sum = phi[i] + vi * Ki.w(0.0);
+    for (const int j : near.pairs[i]) {
+      const double r2 = (Vec3(x + 3 * (size_t) j) - xi).squaredNorm(), hj = h[j];
+      if (!(r2 < std::max(hi, hj) * std::max(hi, hj))) continue;
+      const double r = std::sqrt(r2);
+      sum += v0[j] * Ki.w(r);
+      if (j < nlocal) phi[j] += vi * (hj == hi ? Ki : kernel.at(hj)).w(r);
+    }
+    phi[i] = sum;
   }
 }
 
@@ -734,12 +789,13 @@ void PairTLSPH::consistency_prepare()
 Mat3 PairTLSPH::consistency_stress(int i, const Mat3 &F)
 {
   const Material &m = mat[atom->type[i]];
-  if (near.stale || !((F - near.F[i]).squaredNorm() < near.slack2[i])) consistency_near(i, &F);
+  if (near.stale || !((F - near.F[i]).squaredNorm() < near.slack2[i])) consistency_near(i, F);
   Mat3 Q;
   double phi, phi_aff;
-  if (!consistency_sums(i, F, near.j[i].data(), near.j[i].size(), near.v0.data(), 1, near.h[i], phi,
-                        phi_aff, &Q))
+  if (!consistency_sums(i, F, near.j[i].data(), near.j[i].size(), near.v0.data(), 1, near.h[i],
+                        nullptr, phi_aff, &Q))
     return Mat3::Zero();
+  phi = near.phi[i];
   double *st = state->state[i];
   const double C = st[Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
   const double k = m.consistency * m.K * st[Col::VOL0], e = 0.5 * k * excess * excess;
@@ -751,20 +807,14 @@ Mat3 PairTLSPH::consistency_stress(int i, const Mat3 &F)
 }
 
 // the central pair forces of the consistency (through phi), after every particle's factor
-// P is known, the ghosts' included: equal and opposite, a pair of local atoms taken once (a
-// pair that comes within either support is in both atoms' lists), a pair with a ghost once
-// on each side for its local atom
+// P is known, the ghosts' included: equal and opposite, over the pairs (consistency_pairs),
+// so a pair of local atoms once and a pair with a ghost once on each side for its local atom
 void PairTLSPH::consistency_forces()
 {
   double **x = atom->x, **f = atom->f;
   const double *v0 = near.v0.data();
   const int gbit = state->groupbit, *mask = atom->mask, nlocal = atom->nlocal;
   const int inum = list->inum, *ilist = list->ilist;
-  if (near.stale)    // the neighbours of the particles eval did not choose them for (no slack)
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      if ((mask[i] & gbit) && near.slack2[i] < 0.0) consistency_near(i, nullptr);
-    }
   comm_mode = CONSISTENCY;
   comm->forward_comm(this);
   comm_mode = FAILED;
@@ -774,9 +824,9 @@ void PairTLSPH::consistency_forces()
     const double pi = cfac[i], hi = near.h[i], vi = v0[i];
     const KernelAt Ki = kernel.at(hi);
     Vec3 fi = Vec3::Zero();
-    for (const int j : near.j[i]) {
+    for (const int j : near.pairs[i]) {
       const double pj = cfac[j], hj = near.h[j];
-      if ((pi == 0.0 && pj == 0.0) || j < i) continue;
+      if (pi == 0.0 && pj == 0.0) continue;
       const Vec3 dx(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
       const double r2 = dx.squaredNorm(), hmax = std::max(pi > 0.0 ? hi : 0.0, pj > 0.0 ? hj : 0.0);
       if (r2 >= hmax * hmax) continue;
@@ -794,39 +844,31 @@ void PairTLSPH::consistency_forces()
   near.stale = false;
 }
 
-// The neighbours of i that can enter its consistency sums or pair forces before the next
-// reneighbouring, in the order of the neighbour list (so that the sums are the same as over
-// the whole list): those within max(h_i, h_j) + skin of i at the last neighbour build (a
-// pair that comes within max(h_i, h_j) before the next build was within that distance at
-// this one) and, with i's F, those that F moves within 1.1 h_i. An excluded j stays outside
-// h_i under any F' with |F' - F| < (|F X_ij| - h_i) / |X_ij|; the smallest such bound is the
-// slack, past which i's neighbours are chosen again.
-void PairTLSPH::consistency_near(int i, const Mat3 *F)
+// The neighbours of i that can enter its affine sum, in the order of the neighbour list (so
+// that the sum is the same as over the whole list): those that i's F moves within 1.1 h_i.
+// An excluded j stays outside h_i under any F' with |F' - F| < (|F X_ij| - h_i) / |X_ij|; the
+// smallest such bound is the slack, past which i's neighbours are chosen again.
+void PairTLSPH::consistency_near(int i, const Mat3 &F)
 {
   const int gbit = state->groupbit, *mask = atom->mask;
   const int *jlist = list->firstneigh[i], jnum = list->numneigh[i];
-  const double *xb = near.xbuild.data(), hi = near.h[i], skin = neighbor->skin;
-  const Vec3 Xi(xref.data() + 3 * (size_t) i), xi(xb + 3 * (size_t) i);
+  const double hi = near.h[i];
+  const Vec3 Xi(xref.data() + 3 * (size_t) i);
   auto &out = near.j[i];
   out.clear();
   double slack = 1.0e300;
   for (int jj = 0; jj < jnum; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
     if (!(mask[j] & gbit)) continue;
-    const double reach = std::max(hi, near.h[j]) + skin;
-    bool keep = (Vec3(xb + 3 * (size_t) j) - xi).squaredNorm() < reach * reach;
-    if (F) {
-      const Vec3 dX = Vec3(xref.data() + 3 * (size_t) j) - Xi;
-      const double ra = (*F * dX).norm(), rX = dX.norm();
-      if (ra < 1.1 * hi)
-        keep = true;
-      else if (!keep)
-        slack = std::min(slack, (ra - hi) / rX);
-    }
-    if (keep) out.push_back(j);
+    const Vec3 dX = Vec3(xref.data() + 3 * (size_t) j) - Xi;
+    const double ra = (F * dX).norm();
+    if (ra < 1.1 * hi)
+      out.push_back(j);
+    else
+      slack = std::min(slack, (ra - hi) / dX.norm());
   }
-  if (F) near.F[i] = *F;
-  near.slack2[i] = F ? slack * slack : -1.0;
+  near.F[i] = F;
+  near.slack2[i] = slack * slack;
 }
 
 int PairTLSPH::pack_forward_comm(int n, int *ids, double *buf, int, int *)
@@ -1455,8 +1497,9 @@ double PairTLSPH::memory_usage()
 {
   double bytes = (double) (hgforce.capacity() + l0_local.capacity() + cfac.capacity() +
                            xref.capacity() + near.slack2.capacity() + near.xbuild.capacity() +
-                           near.h.capacity() + near.v0.capacity()) * sizeof(double);
+                           near.h.capacity() + near.v0.capacity() + near.phi.capacity()) * sizeof(double);
   bytes += (double) near.F.capacity() * sizeof(Mat3);
   for (const auto &js : near.j) bytes += sizeof(js) + (double) js.capacity() * sizeof(int);
+  for (const auto &js : near.pairs) bytes += sizeof(js) + (double) js.capacity() * sizeof(int);
   return bytes;
 }

@@ -73,9 +73,10 @@ class PairTLSPH : public Pair {
   // forward_reference() and the ghosts' V0 first); with Q, also dphi_aff/dF contracted
   bool consistency_sums(int i, const TLSPH::Mat3 &F, const int *jlist, int jnum, double &phi,
                         double &phi_aff, TLSPH::Mat3 *Q) const;
-  // the same with the reference volumes V0_j = v0[j * stride] and i's support radius h
+  // the same with the reference volumes V0_j = v0[j * stride] and i's support radius h;
+  // without phi only the affine sum
   bool consistency_sums(int i, const TLSPH::Mat3 &F, const int *jlist, int jnum,
-                        const double *v0, int stride, double h, double &phi, double &phi_aff,
+                        const double *v0, int stride, double h, double *phi, double &phi_aff,
                         TLSPH::Mat3 *Q) const;
   void forward_reference();    // reference positions X0 of local and ghost atoms
 
@@ -147,17 +148,22 @@ class PairTLSPH : public Pair {
   bool consistency_on;          // some type has the volume-consistency penalty
   std::vector<double> cfac;     // per local and ghost atom: consistency factor P
   std::vector<double> xref;     // per local and ghost atom: reference position X0 (3)
-  // the neighbours that can enter a particle's consistency sums or pair forces until the
-  // next reneighbouring (consistency_near), with what they were chosen from
+  // what the consistency terms use until the next reneighbouring: each particle's
+  // neighbours of its affine sum (consistency_near) with the F they were chosen with, and
+  // the pairs of phi and the central forces (consistency_pairs)
   struct Near {
-    std::vector<std::vector<int>> j;    // per local atom, in neighbour-list order
-    std::vector<TLSPH::Mat3> F;         // the F the affine part was chosen with
-    std::vector<double> slack2;         // |F - that F|^2 below which it still holds (< 0: none)
-    std::vector<double> xbuild, h;      // positions at the last reneighboring (3), supports
-    std::vector<double> v0;             // reference volumes, local and ghost atoms
-    bool stale = true;                  // reneighbored or supports changed since the choice
+    std::vector<std::vector<int>> j;        // per local atom, in neighbour-list order
+    std::vector<std::vector<int>> pairs;    // per local atom i, its pair partners j > i
+    std::vector<TLSPH::Mat3> F;             // the F the affine neighbours were chosen with
+    std::vector<double> slack2;             // |F - that F|^2 below which they hold (< 0: none)
+    std::vector<double> xbuild, h;          // positions at the last reneighboring (3), supports
+    std::vector<double> v0;                 // reference volumes, local and ghost atoms
+    std::vector<double> phi;                // per local atom, this step (consistency_phi)
+    bool stale = true;                      // reneighbored or supports changed since the choice
   } near;
-  void consistency_near(int i, const TLSPH::Mat3 *F);
+  void consistency_near(int i, const TLSPH::Mat3 &F);
+  void consistency_pairs();
+  void consistency_phi();
   enum { FAILED, CONSISTENCY, REFERENCE } comm_mode = FAILED;    // forward comm
   void consistency_prepare();
   TLSPH::Mat3 consistency_stress(int i, const TLSPH::Mat3 &F);
