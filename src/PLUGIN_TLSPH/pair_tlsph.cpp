@@ -736,10 +736,12 @@ void PairTLSPH::consistency_prepare()
 // The pairs of the current-configuration terms (phi and the central forces) until the next
 // reneighbouring, each once: for local i, the neighbours j > i (ghosts included) within
 // max(h_i, h_j) + skin at the last neighbour build (a pair that comes within max(h_i, h_j)
-// before the next build was within that distance at this one)
+// before the next build was within that distance at this one), of which at least one side
+// has the consistency (the phi of a particle without it is not used)
 void PairTLSPH::consistency_pairs()
 {
-  const int nlocal = atom->nlocal, gbit = state->groupbit, *mask = atom->mask;
+  const int nlocal = atom->nlocal, gbit = state->groupbit, *mask = atom->mask, *type = atom->type;
+  auto has = [&](int j) { return mat[type[j]].consistency > 0.0; };
   const double *xb = near.xbuild.data(), skin = neighbor->skin;
   near.pairs.resize(nlocal);
   for (int i = 0; i < nlocal; i++) {
@@ -750,7 +752,7 @@ void PairTLSPH::consistency_pairs()
     const Vec3 xi(xb + 3 * (size_t) i);
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      if (j < i || !(mask[j] & gbit)) continue;
+      if (j < i || !(mask[j] & gbit) || !(has(i) || has(j))) continue;
       const double reach = std::max(near.h[i], near.h[j]) + skin;
       if ((Vec3(xb + 3 * (size_t) j) - xi).squaredNorm() < reach * reach) out.push_back(j);
     }
@@ -791,11 +793,11 @@ Mat3 PairTLSPH::consistency_stress(int i, const Mat3 &F)
   const Material &m = mat[atom->type[i]];
   if (near.stale || !((F - near.F[i]).squaredNorm() < near.slack2[i])) consistency_near(i, F);
   Mat3 Q;
-  double phi, phi_aff;
+  double phi_aff;
   if (!consistency_sums(i, F, near.j[i].data(), near.j[i].size(), near.v0.data(), 1, near.h[i],
                         nullptr, phi_aff, &Q))
     return Mat3::Zero();
-  phi = near.phi[i];
+  const double phi = near.phi[i];
   double *st = state->state[i];
   const double C = st[Col::CROWD] * phi / phi_aff, excess = std::max(C - 1.0, 0.0);
   const double k = m.consistency * m.K * st[Col::VOL0], e = 0.5 * k * excess * excess;
