@@ -28,9 +28,18 @@ elseif(LAMMPS_WHEEL_DIR)
     message(FATAL_ERROR "the wheel lacks lammpsplugin.h: set LAMMPS_PLUGIN_HEADER_DIR to a "
       "directory with it (src/ of any recent LAMMPS source tree)")
   endif()
-  # copy only lammpsplugin.h, so no other header of that tree can shadow a missing wheel header
-  configure_file("${LAMMPS_PLUGIN_HEADER_DIR}/lammpsplugin.h"
-    "${CMAKE_BINARY_DIR}/plugin-include/lammpsplugin.h" COPYONLY)
+  # copy only lammpsplugin.h and atom_vec.h, so no other header of that tree can shadow a
+  # missing wheel header. fix tlsph/symmetry calls AtomVec's border packing (virtual slots
+  # pack_border .. unpack_border_vel) and no data member; the wheel's vtable has them in
+  # the same slots as the 4 Feb 2025 header, and the fix checks at run time that
+  # pack_border writes the position, ID, type and mask where that header says
+  if(NOT EXISTS "${LAMMPS_PLUGIN_HEADER_DIR}/atom_vec.h")
+    message(FATAL_ERROR "LAMMPS_PLUGIN_HEADER_DIR=${LAMMPS_PLUGIN_HEADER_DIR} has no atom_vec.h")
+  endif()
+  foreach(_h lammpsplugin.h atom_vec.h)
+    configure_file("${LAMMPS_PLUGIN_HEADER_DIR}/${_h}" "${CMAKE_BINARY_DIR}/plugin-include/${_h}"
+      COPYONLY)
+  endforeach()
   set(LAMMPS_HEADER_DIRS "${_inc}" "${CMAKE_BINARY_DIR}/plugin-include")
   # the wheel's LAMMPSConfig.cmake resolves its prefix one level too high, so only its
   # version file is used: PACKAGE_VERSION "2025.7.22.4"

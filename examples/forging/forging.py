@@ -298,6 +298,54 @@ def read_dump_frames(path):
     return frames
 
 
+def unfold(frame, planes):
+    """The whole part from a dump frame of a model cut on symmetry planes (fix
+    tlsph/symmetry), planes = [(axis, coordinate), ...]: each plane adds the mirror copy of
+    everything so far. Positions are reflected, the velocity component along the axis and
+    the shear components with one index along it (sxy, exz, ...) change sign, the ellipsoid
+    quaternion's vector components off the axis too (a mirrored grain is the grain rotated
+    by M R M); scalars (det F, plastic strain, ...) are copied."""
+    for axis, pos in planes:
+        L = "xyz"[axis]
+        copy = {}
+        for c, v in frame.items():
+            if c == L:
+                copy[c] = 2.0 * pos - v
+            elif c == "v" + L or (len(c) == 3 and c[0] in "se" and c[1:].count(L) == 1) or \
+                    (c.startswith("quat") and c[4:] in "ijk" and c[4:] != "ijk"[axis]):
+                copy[c] = -v
+            else:
+                copy[c] = v
+        frame = {c: np.concatenate([frame[c], copy[c]]) for c in frame}
+    return frame
+
+
+def write_dump(path, frames):
+    """Frames (step, dict column -> array) as a LAMMPS text dump OVITO reads (the box is
+    the particles' extent; IDs renumbered 1..N, so unfolded copies keep distinct ones)."""
+    with open(path, "w") as out:
+        for step, fr in frames:
+            cols = [c for c in fr if c != "id"]
+            n = len(fr["x"])
+            out.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{n}\n"
+                      "ITEM: BOX BOUNDS ss ss ss\n")
+            for c in "xyz":
+                out.write(f"{fr[c].min() - 1:.7g} {fr[c].max() + 1:.7g}\n")
+            out.write("ITEM: ATOMS id " + " ".join(cols) + "\n")
+            data = np.column_stack([np.arange(1, n + 1)] + [fr[c] for c in cols])
+            np.savetxt(out, data, fmt=["%d"] + ["%.7g"] * len(cols))
+
+
+def on_model_side(points, planes, frame):
+    """Points on the modelled side of every symmetry plane (the side the particles of the
+    frame lie on): the die facets a cut model can touch."""
+    keep = np.ones(len(points), bool)
+    for axis, pos in planes:
+        side = np.sign(np.mean(frame["xyz"[axis]] - pos))
+        keep &= side * (points[:, axis] - pos) > 0
+    return keep
+
+
 def read_csv(path):
     """force_stroke.csv as dict column -> array."""
     lines = [l for l in Path(path).read_text().splitlines() if l.strip()]
@@ -336,7 +384,9 @@ def vtp_fill(path, cavity=None):
     area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
     sel = np.ones(len(tris), bool) if cavity is None else np.asarray(cavity(cen), bool)
     filled = cells.get("Contact", np.zeros(len(tris))) > 0.5
-    return float((area * (filled & sel)).sum() / max((area * sel).sum(), 1e-300))
+    if not (area * sel).sum() > 0:
+        return None    # no face selected (a die across a symmetry plane from the model)
+    return float((area * (filled & sel)).sum() / (area * sel).sum())
 
 
 def write_json(path, obj):

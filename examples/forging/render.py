@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Headless OVITO pictures of a forging run, like the paper's figures: section views (a
 Slice through the billet and the dies) coloured by von Mises stress and plastic strain at
-a few key frames, the die shown as a grey surface.
+a few key frames, the die shown as a grey surface. A run of a model cut on symmetry planes
+is shown as the whole part (its frames mirrored).
 
   render.py CASE [--out RUN_DIR] [--img doc/img/forging] [--frames N] [--size W H]
 
@@ -71,7 +72,7 @@ def cut_vtp(src, dst, normal, distance):
     return dst
 
 
-def render_frame(case, run_dir, frame, step, picture, vrange, size, path, label):
+def render_frame(case, run_dir, frame, step, picture, vrange, size, path, label, dump):
     from ovito.io import import_file
     from ovito.modifiers import ColorCodingModifier, SliceModifier
     from ovito.vis import ColorLegendOverlay, TextLabelOverlay, Viewport
@@ -81,7 +82,7 @@ def render_frame(case, run_dir, frame, step, picture, vrange, size, path, label)
         p.remove_from_scene()
     sec = case.SECTION
     prop, title, _ = PROPS[picture]
-    pipe = import_file(str(run_dir / f"{case.NAME}.dump"))
+    pipe = import_file(str(dump))
     if picture != "grains":      # colour maps on spheres of diameter l0; grains as ellipsoids
         def spheres(frame, data):
             del data.particles_["Aspherical Shape"]
@@ -159,9 +160,18 @@ def main(argv=None):
     a.img.mkdir(parents=True, exist_ok=True)
     frames = fg.read_dump_frames(run_dir / f"{case.NAME}.dump")
     n = len(frames)
-    pick = sorted(set(int(round(k)) for k in np.linspace(0, n - 1, a.frames + 1)[1:]))
     tmp = run_dir / "render"
     tmp.mkdir(exist_ok=True)
+    # a model cut on symmetry planes is shown as the whole part (its frames unfolded)
+    import json
+    from run_case import symmetry
+    _, planes = symmetry(case, json.loads((run_dir / "run.json").read_text()))
+    dump = run_dir / f"{case.NAME}.dump"
+    if planes:
+        frames = [(s, fg.unfold(fr, planes)) for s, fr in frames]
+        dump = tmp / "whole.dump"
+        fg.write_dump(dump, frames)
+    pick = sorted(set(int(round(k)) for k in np.linspace(0, n - 1, a.frames + 1)[1:]))
     written = []
     for picture, (prop, title, rng) in PROPS.items():
         last = frames[-1][1][prop]
@@ -173,7 +183,7 @@ def main(argv=None):
             step = frames[k][0]
             path = tmp / f"{picture}_{k:03d}.png"
             render_frame(case, run_dir, k, step, picture, vrange, tuple(a.size), path,
-                         f"{case.NAME} {k}/{n - 1}")
+                         f"{case.NAME} {k}/{n - 1}", dump)
             images.append(path)
         out = a.img / f"{case.NAME}_{picture}.png"
         strip(images, out)

@@ -82,10 +82,20 @@ def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, metho
         raise SystemExit(f"LAMMPS failed (rc {rc}) for {case.NAME} {res}; log in {out}/log.lammps")
     info = dict(case=case.NAME, res=res, l0=l0, method=method, host=host, mpi_ranks=nranks,
                 stop_pct=stop, overrides=over or {},
+                symmetry=(over or {}).get("sym", getattr(case, "DEFAULT_SYMMETRY", "full")),
                 wall_time_s=round(wall, 2), die_generation_s=round(t_dies, 2),
                 command=" ".join(shlex.quote(c) for c in cmd))
     (out / "run.json").write_text(json.dumps(info, indent=2) + "\n")
     return info
+
+
+def symmetry(case, info):
+    """The run's symmetry model (input variable sym: the case's default unless overridden)
+    and its planes [(axis, coordinate), ...]; ('full', []) for a case without one."""
+    models = getattr(case, "SYMMETRY", {})
+    sym = info.get("symmetry") or info.get("overrides", {}).get(
+        "sym", getattr(case, "DEFAULT_SYMMETRY", "full"))
+    return sym, models.get(sym, [])
 
 
 def log_facts(out):
@@ -230,6 +240,11 @@ def postprocess(case, out, res):
     d = fg.read_csv(out / "force_stroke.csv")
     plot(case, d, out, res)
     frames = fg.read_dump_frames(out / f"{case.NAME}.dump")
+    # a model cut on symmetry planes: its frames unfolded to the whole part, whose
+    # numbers (force and energies are the whole part's in the outputs already) follow
+    sym, planes = symmetry(case, info)
+    model = frames[-1][1]
+    frames = [(s, fg.unfold(fr, planes)) for s, fr in frames]
     step, last = frames[-1]
     pos = np.c_[last["x"], last["y"], last["z"]]
     n = len(pos)
@@ -237,11 +252,14 @@ def postprocess(case, out, res):
     fill = {}
     for die in case.FILL_DIES:
         f = fg.last_vtp(out, die)
-        fill[die] = fg.vtp_fill(f, lambda c, die=die: case.cavity_faces(die, c)) if f else None
+        fill[die] = fg.vtp_fill(f, lambda c, die=die: case.cavity_faces(die, c) &
+                                fg.on_model_side(c, planes, model)) if f else None
     pct = 100 * d["stroke_mm"] / case.vars_for(l0)["stroke"]
     late = pct >= 5
     keie = d["ke_ie"][late] if late.any() else d["ke_ie"]
     facts = log_facts(out)
+    if facts["particles"]:
+        facts["particles"] *= 2 ** len(planes)
     done = {}
     for line in (out / "log.lammps").read_text().splitlines():
         if line.startswith("FORGING DONE"):
@@ -285,7 +303,8 @@ def postprocess(case, out, res):
                                  case.impression(l0), 0.25 * l0) if hasattr(case, "impression") else None),
         shape=(case.shape_check(last, l0, done.get("stroke", float(d["stroke_mm"][-1])))
                if hasattr(case, "shape_check") else None),
-        die_loads=(case.die_loads(out, last, l0, done.get("stroke", float(d["stroke_mm"][-1])))
+        die_loads=(case.die_loads(out, last, l0, done.get("stroke", float(d["stroke_mm"][-1])),
+                                  copies=2 ** len(planes))
                    if hasattr(case, "die_loads") else None),
         against_theory=case.against_theory(d, l0) if hasattr(case, "against_theory") else None,
         dissipation_share=(round(float((d["viscous_J"][-1] + d["hourglass_J"][-1])
@@ -296,6 +315,7 @@ def postprocess(case, out, res):
         wall_time_s=info["wall_time_s"], loop_time_s=facts["loop_time_s"],
         die_generation_s=info["die_generation_s"],
         method=info.get("method", "paper"), host=info["host"], mpi_ranks=info["mpi_ranks"],
+        symmetry=sym, modelled_particles=len(model["x"]),
         command=info["command"],
         outputs=sorted(p.name for p in out.iterdir() if p.is_file() and not p.name.endswith(".vtp"))
         + [f"{len(list(out.glob('*.vtp')))} die maps *.STEP.vtp"],

@@ -46,6 +46,14 @@ def vfill(s):
     return "" if not f else f"{f['volumetric_fill']:.3f} of {f['cavity_mm3']:.0f} mm^3"
 
 
+def particles(s):
+    """The whole part's particles, and the model's where it is cut on symmetry planes."""
+    sym = s.get("symmetry", "full")
+    if sym in (None, "full"):
+        return str(s["particles"])
+    return f"{s['particles']} ({sym}: {s['modelled_particles']})"
+
+
 def table(runs, res):
     rows = ["| case | l0 (mm) | particles | steps | stroke done | peak force (kN) | resets | "
             "die fill | volumetric fill | flash | max plastic strain | max abs(det F - 1) | press motion (uniform accelerations) | "
@@ -67,7 +75,7 @@ def table(runs, res):
         s = json.loads(f.read_text())
         fold = "" if s.get("fold_events") is None else str(s["fold_events"])
         rows.append(
-            f"| {s['title']} | {s['l0_mm']} | {s['particles']} | {s['steps']} | "
+            f"| {s['title']} | {s['l0_mm']} | {particles(s)} | {s['steps']} | "
             f"{s['stroke_pct']:.0f} % ({s['stroke_mm']:.2f} mm) | {s['peak_force_kN']:.1f} | "
             f"{s['resets']} | {s['die_fill_fraction']:.3f} | {vfill(s)} | {s['flash_fraction']:.3f} | "
             f"{s['max_plastic_strain']:.2f} | {s['max_abs_detF_minus_1']:.3f} | "

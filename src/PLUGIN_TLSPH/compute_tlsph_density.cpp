@@ -20,6 +20,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_tlsph_state.h"
+#include "fix_tlsph_symmetry.h"
 #include "force.h"
 #include "memory.h"
 #include "neigh_list.h"
@@ -106,7 +107,7 @@ void ComputeTLSPHDensity::compute_peratom()
     const bool have_F = state->npartner[i] > 0 && pair->deformation(i, F);
     volume[i] = st[i][Col::VOL0] * (have_F ? F.determinant() : 1.0);
   }
-  comm->forward_comm(this);
+  tlsph_forward_comm(comm, state->mirror, this);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit) || !(mask[i] & sbit) || st[i][Col::PHI0] <= 0.0) continue;

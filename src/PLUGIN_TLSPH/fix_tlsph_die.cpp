@@ -45,6 +45,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_tlsph_state.h"
+#include "fix_tlsph_symmetry.h"
 #include "pair_tlsph.h"
 #include "tlsph_args.h"
 #include "tlsph_contact.h"
@@ -665,7 +666,7 @@ void FixTLSPHDie::post_force(int /*vflag*/)
       for (int k = 0; k < 3; k++) econtact += 0.5 * (fold[k] + peratom[i][FX + k]) * step_disp[k];
   }
   if (pair) {    // surface loads: the ghosts' shares to their owners, then onto f
-    comm->reverse_comm(this);
+    tlsph_reverse_comm(comm, state->mirror, this, FixTLSPHSymmetry::VECTORS);
     for (int i = 0; i < atom->nlocal; i++)
       for (int k = 0; k < 3; k++) atom->f[i][k] += fload[3 * i + k];
   }

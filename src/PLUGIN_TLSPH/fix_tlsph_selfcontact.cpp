@@ -26,6 +26,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_tlsph_state.h"
+#include "fix_tlsph_symmetry.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
@@ -140,12 +141,12 @@ void FixTLSPHSelfContact::update_radii()
     if (vol <= 0.0) vol = state->state[i][FixTLSPHState::VOLINIT];
     rad[i] = vol > 0.0 ? Hp * 0.5 * TLSPH::spacing(vol, domain->dimension) : 0.0;
   }
-  comm->forward_comm(this);
+  tlsph_forward_comm(comm, state->mirror, this);
 }
 
 bool FixTLSPHSelfContact::is_partner(int i, int j) const
 {
-  const tagint tj = atom->tag[j];
+  const tagint tj = state->key_of(j);
   if (tj == atom->tag[i]) return true;    // a periodic image of itself
   const tagint *p = state->partner[i];
   for (int k = 0; k < state->npartner[i]; k++)

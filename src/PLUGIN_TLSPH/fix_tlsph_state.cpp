@@ -8,6 +8,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_tlsph_state.h"
+#include "fix_tlsph_symmetry.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -44,7 +45,7 @@ static constexpr int NWORK = NGLOBAL - 4;
 
 FixTLSPHState::FixTLSPHState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), state(nullptr), npartner(nullptr), partner(nullptr), bond(nullptr),
-    jlocal(nullptr), maxpartner(1), built(0), volume_given(0.0), nmax(0)
+    jlocal(nullptr), maxpartner(1), built(0), volume_given(0.0), mirror(nullptr), nmax(0)
 {
   TLSPH::KeywordSet given(lmp, "Fix tlsph/state");
   int iarg = 3;
@@ -95,6 +96,12 @@ void FixTLSPHState::init()
 {
   if (modify->get_fix_by_style("^tlsph/state$").size() > 1)
     error->all(FLERR, "Only one fix tlsph/state may be defined");
+  mirror = FixTLSPHSymmetry::find(lmp);
+}
+
+tagint FixTLSPHState::key_of(int j) const
+{
+  return partner_key(atom->tag[j], mirror ? mirror->planes_of(j) : 0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -276,7 +283,7 @@ int FixTLSPHState::maxsize_restart()
 
 void FixTLSPHState::forward_volume()
 {
-  comm->forward_comm(this);
+  tlsph_forward_comm(comm, mirror, this);
 }
 
 int FixTLSPHState::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,

@@ -93,6 +93,13 @@ class FixTLSPHState : public Fix {
   void grow_partners(int);     // raise the partner capacity, keeping partner data
   void forward_volume();       // ghost atoms get VOL0 (needed to build bond data)
 
+  // a bond to a mirror image (fix tlsph/symmetry) stores its partner's ID as
+  // -(8 ID + the planes it crosses, bit 1 << axis each); a bond within the part the ID
+  static tagint partner_key(tagint id, int planes) { return planes ? -(8 * id + planes) : id; }
+  static tagint partner_id(tagint key) { return key > 0 ? key : (-key) / 8; }
+  static int partner_planes(tagint key) { return key > 0 ? 0 : static_cast<int>((-key) % 8); }
+  tagint key_of(int j) const;    // the key of local or ghost atom j as a partner
+
   double **state;      // nmax x NSTATE
   int *npartner;       // number of partners of each owned atom
   tagint **partner;    // nmax x maxpartner: active partner tags, then broken-bond tags
@@ -101,6 +108,7 @@ class FixTLSPHState : public Fix {
   int maxpartner;
   int built;           // 1 once partners and bond data are current (build or restart)
   double volume_given; // reference volume from the volume keyword, 0 if from mass/rho0
+  class FixTLSPHSymmetry *mirror;    // the symmetry planes' images, if any (found at init)
 
   // this rank's energy tallies: pair tlsph adds into them every step once compute
   // tlsph/energy asked for them; the works continue across restarts (their totals on rank 0)

@@ -15,6 +15,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_tlsph_state.h"
+#include "fix_tlsph_symmetry.h"
 #include "force.h"
 #include "group.h"
 #include "memory.h"
@@ -292,7 +293,7 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = firstneigh[i][jj] & NEIGHMASK;
       if (!(mask[j] & gbit) || body_of(j) != body_of(i)) continue;
-      if (!broken[i].empty() && is_broken(i, tag[j])) continue;
+      if (!broken[i].empty() && is_broken(i, state->key_of(j))) continue;
       const double h = scale * 0.5 * (hi + support_radius(j));
       const Vec3 dX(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
       const double r = dX.norm();
@@ -345,7 +346,7 @@ void PairTLSPH::build_partners(const std::vector<char> *only)
       b[BCol::B_WL] = st[j][Col::VOL0] * kernel.w(r, h) / r;
       b[BCol::B_DW] = kernel.dw(r, h);
       for (int k = 0; k < 3; k++) b[BCol::B_DX + k] = dX[k];
-      state->partner[i][n++] = tag[j];
+      state->partner[i][n++] = state->key_of(j);
     });
     state->npartner[i] = n;
     st[i][Col::NPARTNER] = n;
@@ -478,8 +479,12 @@ void PairTLSPH::resolve_partners()
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & gbit)) continue;
     for (int p = 0; p < state->npartner[i]; p++) {
-      int j = atom->map(state->partner[i][p]);
+      // the closest image of the partner, then (a bond across symmetry planes) its mirror
+      const tagint key = state->partner[i][p];
+      int j = atom->map(FixTLSPHState::partner_id(key));
       if (j >= 0) j = domain->closest_image(i, j);
+      const int planes = FixTLSPHState::partner_planes(key);
+      if (j >= 0 && planes) j = state->mirror ? state->mirror->image(j, planes) : -1;
       // beyond the ghost cutoff counts as lost on any rank count, found locally or not
       const double d2 = j >= 0 ? dist2(atom->x[i], atom->x[j]) : 0.0;
       if (j < 0 || d2 > cutghost2) {
@@ -495,7 +500,7 @@ void PairTLSPH::resolve_partners()
             worst[0] = r / h;
             worst[1] = r0 / h;
             worst[2] = atom->tag[i];
-            worst[3] = state->partner[i][p];
+            worst[3] = FixTLSPHState::partner_id(key);
           }
         }
         j = i;    // inert until the error below
@@ -596,7 +601,7 @@ void PairTLSPH::compute(int eflag, int vflag)
     fail_particle = fail_particle || mat[t].failure.particle();
     any |= type_fl[t];
   }
-  if (fail_particle) comm->forward_comm(this);    // ghosts' failed flags
+  if (fail_particle) tlsph_forward_comm(comm, state->mirror, this);    // ghosts' failed flags
   // the step's loop, instantiated for exactly the effects a type asks for: one pass per
   // distinct set over the particles of those types, so a type pays only for its own
   dt_crit = dt_damp = 1.0e300;
@@ -695,7 +700,7 @@ void PairTLSPH::forward_reference()
   for (int i = 0; i < atom->nlocal; i++)
     for (int k = 0; k < 3; k++) xref[3 * i + k] = state->state[i][Col::X0 + k];
   comm_mode = REFERENCE;
-  comm->forward_comm(this);
+  tlsph_forward_comm(comm, state->mirror, this, FixTLSPHSymmetry::POINTS);
   comm_mode = FAILED;
 }
 
@@ -818,7 +823,7 @@ void PairTLSPH::consistency_forces()
   const int gbit = state->groupbit, *mask = atom->mask, nlocal = atom->nlocal;
   const int inum = list->inum, *ilist = list->ilist;
   comm_mode = CONSISTENCY;
-  comm->forward_comm(this);
+  tlsph_forward_comm(comm, state->mirror, this);
   comm_mode = FAILED;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -919,7 +924,7 @@ void PairTLSPH::unpack_reverse_comm(int n, int *list, double *buf)
 // (after the ghosts' shares come home), not per bond: 3 doubles per particle of history.
 void PairTLSPH::tally_hourglass_work(bool advance)
 {
-  comm->reverse_comm(this);
+  tlsph_reverse_comm(comm, state->mirror, this, FixTLSPHSymmetry::VECTORS);
   double **v = atom->v, **st = state->state;
   const double dt = update->dt;
   for (int i = 0; i < atom->nlocal; i++) {

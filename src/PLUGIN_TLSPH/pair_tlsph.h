@@ -79,6 +79,10 @@ class PairTLSPH : public Pair {
                         const double *v0, int stride, double h, double *phi, double &phi_aff,
                         TLSPH::Mat3 *Q) const;
   void forward_reference();    // reference positions X0 of local and ghost atoms
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 
  protected:
   double *tripratio;
@@ -128,10 +132,6 @@ class PairTLSPH : public Pair {
   template <size_t... FL> static constexpr auto eval_table(std::index_sequence<FL...>);
   void break_bonds(int i, const std::vector<int> &gone);
   double fracture_energy(int i, const TLSPH::Mat3 &s, double e) const;
-  int pack_forward_comm(int, int *, double *, int, int *) override;
-  void unpack_forward_comm(int, int, double *) override;
-  int pack_reverse_comm(int, int, double *) override;
-  void unpack_reverse_comm(int, int *, double *) override;
   void tally_hourglass_work(bool advance);
   void resolve_partners();
   void check_coincident(const int *ilist, int inum, const int *numneigh, int *const *firstneigh);

@@ -20,6 +20,7 @@
 #include "fix_tlsph_die.h"
 #include "fix_tlsph_integrate.h"
 #include "fix_tlsph_reset.h"
+#include "fix_tlsph_symmetry.h"
 #include "fix_tlsph_selfcontact.h"
 #include "fix_tlsph_state.h"
 #include "pair_tlsph.h"
@@ -118,6 +119,9 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   add(reg, lmp, handle, "fix", "tlsph/selfcontact",
       "TLSPH contact between non-partner particles (folds, separate bodies)",
       &create_fix<FixTLSPHSelfContact>);
+  add(reg, lmp, handle, "fix", "tlsph/symmetry",
+      "TLSPH symmetry planes: mirror-image ghost particles, a complete kernel at the plane",
+      &create_fix<FixTLSPHSymmetry>);
   add(reg, lmp, handle, "compute", "tlsph/stress", "TLSPH Cauchy stress, von Mises, pressure",
       &create_compute<ComputeTLSPHStress>);
   add(reg, lmp, handle, "compute", "tlsph/strain", "TLSPH Green-Lagrange or Hencky strain",

@@ -51,6 +51,10 @@ PRESS = "punch"              # the die whose reaction is the press force
 DIES = {"container": "fixed", "punch": "press"}
 FILL_DIES = ["container"]    # dies whose cavity surface must fill
 AXIS = 2                     # press axis (z); force and stroke are along it
+# symmetry models (in.pipe variable sym): the quarter x > 0, y > 0 with planes x 0 and y 0
+# (fix tlsph/symmetry) is the whole pipe's solution there; the whole part for comparison
+SYMMETRY = {"quarter": [(0, 0.0), (1, 0.0)], "full": []}
+DEFAULT_SYMMETRY = "quarter"
 SECTION = dict(normal=(0, 1, 0), distance=0.0)   # render: the x-z mid-plane
 VIEW = dict(dir=(0, 1, 0), up=(0, 0, 1))
 
@@ -167,13 +171,15 @@ def cavity_faces(die, centroids):
     return np.ones(len(centroids), bool)
 
 
-def die_loads(out, frame, l0, stroke_done):
+def die_loads(out, frame, l0, stroke_done, copies=1):
     """Where the dies press on the part at the end. The wall's radial pressure -sigma_rr
     (GPa, mean over the wall's particles, r > RP, in the last frame) in 4 mm bands of
     height above the punch face: the first band is the working zone beside the punch's
     nose and land; a free extruded wall carries almost none above it. The normal force
     (kN) on the punch's land and on its relieved shank, from the last die map (mean over
-    its interval): the shank stays untouched when the wall is free."""
+    its interval): the shank stays untouched when the wall is free. A model cut on
+    symmetry planes touches the punch over its part only: copies (its number of copies in
+    the whole part) scales the map's forces to the whole punch."""
     face = vars_for(l0)["HB"] + 2 * GAP - stroke_done
     x, y, z = frame["x"], frame["y"], frame["z"]
     r = np.hypot(x, y)
@@ -189,7 +195,7 @@ def die_loads(out, frame, l0, stroke_done):
     cen = t.mean(axis=1)
     area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
     h = cen[:, 2] - pts[:, 2].min()    # height above the punch face
-    force = cells["Pressure"] * area
+    force = copies * cells["Pressure"] * area
     land = (h > RNOSE + 1e-3) & (h < RNOSE + LAND - 1e-3)
     shank = h > RNOSE + LAND + RELIEF + 1e-3
     return dict(wall_radial_pressure_GPa_by_height_above_punch_face_mm=bands,
