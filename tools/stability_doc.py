@@ -75,7 +75,9 @@ if len(forging) == 4:    # all four cases, or the table is kept as it is
         fr = (st.get("energy_terms_J") or {}).get("friction")
         bal = st["energy_balance_rel_error"] if st.get("contact_energy_J") is not None else None
         forg.append(
-            f"| {c} | {r['host']} | {r['mpi_ranks']} | {r['particles']} | {r['steps']} | "
+            f"| {c} | {r['host']} | {r['mpi_ranks']} | {r['particles']}"
+            f"{'' if r.get('symmetry', 'full') in (None, 'full') else ' (' + r['symmetry'] + ')'}"
+            f" | {r['steps']} | "
             f"{r['stroke_pct']:.0f} % | {st['resets']} | {'YES' if st['nan_or_inf'] else 'no'} | "
             f"{st['particles_lost']} | {st['detF_nonpositive_end']} | {st['min_detF_end']:.3f} | "
             f"{fmt(st['max_overlap_over_l0'])} | {fmt(st['max_particle_speed'], '{:.4g}')} "

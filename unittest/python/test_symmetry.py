@@ -16,6 +16,14 @@ from conftest import STEEL, lmp, read_dump
 
 L0 = 0.75
 METHOD = "viscosity 0.6 0.0 switch hourglass 1 consistency 0.3"
+# the lattice offset by half a spacing: no particle lies on a plane through the origin
+PREAMBLE = f"""
+units si
+atom_style atomic
+atom_modify map array
+comm_modify vel yes
+boundary s s s
+lattice sc {L0} origin 0.5 0.5 0.5"""
 
 
 def upset(tmp_path, region, planes="", np_ranks=1, reset="", steps=800, restart_at=0, cx=0.0):
@@ -27,13 +35,7 @@ def upset(tmp_path, region, planes="", np_ranks=1, reset="", steps=800, restart_
     tmp_path.mkdir(parents=True, exist_ok=True)
     stlgen.write_binary(tmp_path / "plane.stl", stlgen.plane(half=20.0, n=4))
     sym = f"fix sym all tlsph/symmetry {planes}" if planes else ""
-    head = f"""
-units si
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-boundary s s s
-lattice sc {L0} origin 0.5 0.5 0.5
+    head = PREAMBLE + f"""
 region box block -12 12 -12 12 -1 6 units box
 create_box 1 box
 region cyl cylinder z {cx} 0 4.5 0 4.5 units box
@@ -141,13 +143,7 @@ def cube(tmp_path, lo, planes=""):
     """A steel cube [-3, 3]^3 (or the part from lo up) released from a uniform expansion,
     v = 5 x m/s per mm: it rings elastically in every direction."""
     sym = f"fix sym all tlsph/symmetry {planes}\n" if planes else ""
-    script = f"""
-units si
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-boundary s s s
-lattice sc {L0} origin 0.5 0.5 0.5
+    script = PREAMBLE + f"""
 region box block -4 4 -4 4 -4 4 units box
 create_box 1 box
 region part block {lo} 3 {lo} 3 {lo} 3 units box
