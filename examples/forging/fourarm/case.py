@@ -47,9 +47,9 @@ RAMP = 4.0                    # uniform acceleration to SPEED over the first RAM
 # symmetry models (in.fourarm variable sym): the whole part, or the half z < 0 with the
 # plane z 0, the parting plane (fix tlsph/symmetry). The whole part is the default: the
 # half (quick, 2 ranks, 144 s against 237 s) matched its peak force (11.3 against 11.2 kN),
-# die fill and energies, but after its 17th reset a particle next to the plane reached
-# 399 m/s (bound 30; doc/forging.md, "Symmetry planes"), and a mirror model cannot buckle
-# the billet in the hub one way
+# die fill and energies, but one particle on the lower die's arm wall was kicked to 399 m/s
+# at 10.87 mm (bound 30; doc/forging.md, "Symmetry planes"), and a mirror model cannot
+# buckle the billet in the hub one way
 SYMMETRY = {"half": [(2, 0.0)], "full": []}
 DEFAULT_SYMMETRY = "full"
 DIES = {"upper": "fixed", "lower": "fixed", "left": "press", "right": "press"}
