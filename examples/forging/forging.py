@@ -298,6 +298,19 @@ def read_dump_frames(path):
     return frames
 
 
+MODELS = {1: "full", 2: "half", 4: "quarter", 8: "eighth"}    # by the copies of the model
+
+
+def symmetry_planes(log_text):
+    """The symmetry planes a run modelled, [(axis, coordinate), ...], from the fix
+    tlsph/symmetry command its log echoes ([] for a whole part)."""
+    for line in log_text.splitlines():
+        w = line.split("#")[0].split()
+        if len(w) > 4 and w[0] == "fix" and w[3] == "tlsph/symmetry":
+            return [("xyz".index(w[k]), float(w[k + 1])) for k in range(4, len(w) - 1, 2)]
+    return []
+
+
 def unfold(frame, planes):
     """The whole part from a dump frame of a model cut on symmetry planes (fix
     tlsph/symmetry), planes = [(axis, coordinate), ...]: each plane adds the mirror copy of

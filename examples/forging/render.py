@@ -163,9 +163,7 @@ def main(argv=None):
     tmp = run_dir / "render"
     tmp.mkdir(exist_ok=True)
     # a model cut on symmetry planes is shown as the whole part (its frames unfolded)
-    import json
-    from run_case import symmetry
-    _, planes = symmetry(case, json.loads((run_dir / "run.json").read_text()))
+    planes = fg.symmetry_planes((run_dir / "log.lammps").read_text())
     dump = run_dir / f"{case.NAME}.dump"
     if planes:
         frames = [(s, fg.unfold(fr, planes)) for s, fr in frames]

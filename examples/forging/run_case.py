@@ -82,20 +82,10 @@ def run(case, res, host, nranks, out, stop=100.0, nframes=20, quiet=False, metho
         raise SystemExit(f"LAMMPS failed (rc {rc}) for {case.NAME} {res}; log in {out}/log.lammps")
     info = dict(case=case.NAME, res=res, l0=l0, method=method, host=host, mpi_ranks=nranks,
                 stop_pct=stop, overrides=over or {},
-                symmetry=(over or {}).get("sym", getattr(case, "DEFAULT_SYMMETRY", "full")),
                 wall_time_s=round(wall, 2), die_generation_s=round(t_dies, 2),
                 command=" ".join(shlex.quote(c) for c in cmd))
     (out / "run.json").write_text(json.dumps(info, indent=2) + "\n")
     return info
-
-
-def symmetry(case, info):
-    """The run's symmetry model (input variable sym: the case's default unless overridden)
-    and its planes [(axis, coordinate), ...]; ('full', []) for a case without one."""
-    models = getattr(case, "SYMMETRY", {})
-    sym = info.get("symmetry") or info.get("overrides", {}).get(
-        "sym", getattr(case, "DEFAULT_SYMMETRY", "full"))
-    return sym, models.get(sym, [])
 
 
 def log_facts(out):
@@ -242,7 +232,8 @@ def postprocess(case, out, res):
     frames = fg.read_dump_frames(out / f"{case.NAME}.dump")
     # a model cut on symmetry planes: its frames unfolded to the whole part, whose
     # numbers (force and energies are the whole part's in the outputs already) follow
-    sym, planes = symmetry(case, info)
+    planes = fg.symmetry_planes((out / "log.lammps").read_text())
+    copies = 2 ** len(planes)
     model = frames[-1][1]
     frames = [(s, fg.unfold(fr, planes)) for s, fr in frames]
     step, last = frames[-1]
@@ -259,7 +250,7 @@ def postprocess(case, out, res):
     keie = d["ke_ie"][late] if late.any() else d["ke_ie"]
     facts = log_facts(out)
     if facts["particles"]:
-        facts["particles"] *= 2 ** len(planes)
+        facts["particles"] *= copies
     done = {}
     for line in (out / "log.lammps").read_text().splitlines():
         if line.startswith("FORGING DONE"):
@@ -304,7 +295,7 @@ def postprocess(case, out, res):
         shape=(case.shape_check(last, l0, done.get("stroke", float(d["stroke_mm"][-1])))
                if hasattr(case, "shape_check") else None),
         die_loads=(case.die_loads(out, last, l0, done.get("stroke", float(d["stroke_mm"][-1])),
-                                  copies=2 ** len(planes))
+                                  copies=copies)
                    if hasattr(case, "die_loads") else None),
         against_theory=case.against_theory(d, l0) if hasattr(case, "against_theory") else None,
         dissipation_share=(round(float((d["viscous_J"][-1] + d["hourglass_J"][-1])
@@ -315,7 +306,7 @@ def postprocess(case, out, res):
         wall_time_s=info["wall_time_s"], loop_time_s=facts["loop_time_s"],
         die_generation_s=info["die_generation_s"],
         method=info.get("method", "paper"), host=info["host"], mpi_ranks=info["mpi_ranks"],
-        symmetry=sym, modelled_particles=len(model["x"]),
+        symmetry=fg.MODELS[copies], copies=copies, modelled_particles=len(model["x"]),
         command=info["command"],
         outputs=sorted(p.name for p in out.iterdir() if p.is_file() and not p.name.endswith(".vtp"))
         + [f"{len(list(out.glob('*.vtp')))} die maps *.STEP.vtp"],

@@ -102,8 +102,7 @@ def test_every_output_is_written_and_loads_in_ovito(forging_run, name):
     assert pipe.source.num_frames >= 2
     data = pipe.compute(pipe.source.num_frames - 1)
     p = data.particles
-    assert p.count == s["modelled_particles"] == s["particles"] // 2 ** len(
-        getattr(case, "SYMMETRY", {}).get(s["symmetry"], []))    # a symmetry model's part
+    assert p.count == s["modelled_particles"] == s["particles"] // s["copies"]    # the model
     names = set(p.keys())
     for prop in ["Position", "Velocity", "Aspherical Shape", "Orientation", "von_mises",
                  "plastic_strain", "plastic_strain_rate", "partners", "exx", "eyz",

@@ -74,10 +74,6 @@ SPEED = 12.0                        # press speed (m/s), from S1 + RAMP2 mm on
 V1, RAMP = 2.0, 0.2                 # slow stage: uniform acceleration to V1 over the first RAMP mm
 S1, RAMP2 = 1.0, 3.5                # then from V1 (at S1 mm) to SPEED over RAMP2 mm
 CLEAR = 0.02                        # upper die above its first contact at the start (mm)
-# symmetry models (in.crank variable sym): the half x > 0 with the plane x 0
-# (fix tlsph/symmetry); the whole part for comparison
-SYMMETRY = {"half": [(0, 0.0)], "full": []}
-DEFAULT_SYMMETRY = "half"
 DIES = {"lower": "fixed", "upper": "press"}
 FILL_DIES = ["lower", "upper"]
 PRESS = "upper"

@@ -44,14 +44,6 @@ HALF = 40.0                   # die block half length (channel exits at x = +-HA
 STROKE = 11.5                 # travel of each punch
 SPEED = 6.0                   # each punch (m/s); closing speed 12 m/s
 RAMP = 4.0                    # uniform acceleration to SPEED over the first RAMP mm
-# symmetry models (in.fourarm variable sym): the whole part, or the half z < 0 with the
-# plane z 0, the parting plane (fix tlsph/symmetry). The whole part is the default: the
-# half (quick, 2 ranks, 144 s against 237 s) matched its peak force (11.3 against 11.2 kN),
-# die fill and energies, but one particle on the lower die's arm wall was kicked to 399 m/s
-# at 10.87 mm (bound 30; doc/forging.md, "Symmetry planes"), and a mirror model cannot
-# buckle the billet in the hub one way
-SYMMETRY = {"half": [(2, 0.0)], "full": []}
-DEFAULT_SYMMETRY = "full"
 DIES = {"upper": "fixed", "lower": "fixed", "left": "press", "right": "press"}
 FILL_DIES = ["upper", "lower"]
 PRESS = "left"

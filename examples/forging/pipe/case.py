@@ -51,10 +51,6 @@ PRESS = "punch"              # the die whose reaction is the press force
 DIES = {"container": "fixed", "punch": "press"}
 FILL_DIES = ["container"]    # dies whose cavity surface must fill
 AXIS = 2                     # press axis (z); force and stroke are along it
-# symmetry models (in.pipe variable sym): the quarter x > 0, y > 0 with planes x 0 and y 0
-# (fix tlsph/symmetry) is the whole pipe's solution there; the whole part for comparison
-SYMMETRY = {"quarter": [(0, 0.0), (1, 0.0)], "full": []}
-DEFAULT_SYMMETRY = "quarter"
 SECTION = dict(normal=(0, 1, 0), distance=0.0)   # render: the x-z mid-plane
 VIEW = dict(dir=(0, 1, 0), up=(0, 0, 1))
 

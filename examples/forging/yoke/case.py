@@ -52,10 +52,6 @@ WEB_H, WEB_BLEND = 1.5, 4.0     # preform web half-thickness and smoothing radiu
 LAND = (34.0, 24.0)             # half extent of the die blocks
 SPEED = 20.0                    # press speed (m/s)
 RAMP = 2.0                      # uniform acceleration to SPEED over the first RAMP mm
-# symmetry models (in.yoke variable sym): the half y > 0 with the plane y 0
-# (fix tlsph/symmetry); the whole part for comparison
-SYMMETRY = {"half": [(1, 0.0)], "full": []}
-DEFAULT_SYMMETRY = "half"
 DIES = {"lower": "fixed", "upper": "press"}
 FILL_DIES = ["lower", "upper"]
 PRESS = "upper"
